@@ -1,0 +1,150 @@
+"""Turning pydantic's validation errors into located, readable problems.
+
+pydantic reports an error at a *loc* such as ``("#machine_mission", "states", "go", "#skill",
+"paramz")``. The ``#...`` steps are the discriminator tags of :mod:`engine.dsl.model`; without
+them the loc is exactly the path of the offending value in the :class:`~engine.dsl.source.Document`,
+so the document's position table gives its line and column. Unknown keys get the nearest
+known key of the model they appear in, found by walking the model types along the loc.
+"""
+
+from __future__ import annotations
+
+import typing
+from typing import Any
+
+from pydantic import BaseModel, ValidationError
+
+from engine.dsl import model as m
+from engine.dsl.source import Document, Path_
+from engine.errors import SourceProblem
+from engine.registry import did_you_mean
+
+_TAGGED: dict[str, type[BaseModel]] = {"#" + k: v for k, v in m._MODELS.items()}
+_TAGGED["#machine_mission"] = m.MachineMission
+_TAGGED["#queue_mission"] = m.QueueMission
+
+
+def _unwrap(tp: Any) -> list[Any]:
+    """The concrete alternatives of a type: Annotated and Union/Optional removed."""
+    origin = typing.get_origin(tp)
+    if origin is typing.Annotated:
+        return _unwrap(typing.get_args(tp)[0])
+    if origin is typing.Union or str(origin) == "<class 'types.UnionType'>":
+        out: list[Any] = []
+        for arg in typing.get_args(tp):
+            out.extend(_unwrap(arg))
+        return out
+    if isinstance(tp, typing.ForwardRef) or tp == "State":
+        return list(m._MODELS.values())
+    return [tp]
+
+
+def model_at(loc: tuple[Any, ...], root: Any = m.Mission) -> type[BaseModel] | None:
+    """The pydantic model whose fields are valid at ``loc`` (a pydantic loc, tags included)."""
+    current: list[Any] = _unwrap(root)
+    for step in loc:
+        if isinstance(step, str) and step in _TAGGED:
+            current = [_TAGGED[step]]
+            continue
+        nxt: list[Any] = []
+        for tp in current:
+            if isinstance(tp, type) and issubclass(tp, BaseModel):
+                field = tp.model_fields.get(step) if isinstance(step, str) else None
+                if field is not None:
+                    nxt.extend(_unwrap(field.annotation))
+            else:
+                origin = typing.get_origin(tp)
+                args = typing.get_args(tp)
+                if origin is dict and args:
+                    nxt.extend(_unwrap(args[1]))
+                elif origin is list and args:
+                    nxt.extend(_unwrap(args[0]))
+        current = nxt
+    models = [tp for tp in current if isinstance(tp, type) and issubclass(tp, BaseModel)]
+    return models[0] if len(models) == 1 else None
+
+
+def strip_tags(loc: tuple[Any, ...]) -> Path_:
+    """The document path of a pydantic loc (discriminator tags removed)."""
+    return tuple(step for step in loc if not (isinstance(step, str) and step.startswith("#")))
+
+
+def _describe(path: Path_) -> str:
+    return ".".join(str(p) for p in path) or "the file"
+
+
+def _type_words(error: dict[str, Any]) -> str:
+    msg = str(error.get("msg", "invalid value"))
+    return msg[0].lower() + msg[1:] if msg else msg
+
+
+def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root: Any = m.Mission,
+                  what: str | None = None) -> list[SourceProblem]:
+    """One :class:`SourceProblem` per pydantic error, located in ``doc`` (``prefix`` + loc)."""
+    out: list[SourceProblem] = []
+    for error in exc.errors(include_url=False):
+        loc = tuple(error["loc"])
+        path = prefix + strip_tags(loc)
+        kind = error["type"]
+        here = what or _describe(path[:-1] if path else path)
+        if kind == "extra_forbidden":
+            key = str(path[-1])
+            owner = model_at(loc[:-1], root)
+            known = sorted(owner.model_fields) if owner else []
+            near = did_you_mean(key, known)
+            hint = (f"did you mean {' or '.join(repr(n) for n in near)}?" if near else "") + (
+                f" known keys here: {', '.join(known)}" if known else "")
+            out.append(doc.problem(path, f"unknown key {key!r}", hint.strip() or None, key=True,
+                                   reference="unknown-key"))
+        elif kind == "missing":
+            key = str(path[-1])
+            out.append(doc.problem(path[:-1], f"missing required key {key!r}" +
+                                   (f" in {_describe(path[:-1])}" if path[:-1] else ""),
+                                   _missing_hint(key), reference="missing-key"))
+        elif kind == "state_kind":
+            out.append(_state_kind_problem(doc, path, error.get("input")))
+        elif kind == "literal_error" and path and path[-1] == "version":
+            out.append(doc.problem(path, f"unsupported mission format version {error.get('input')!r}",
+                                   "this homebot reads `version: 1`", reference="bad-version"))
+        else:
+            field = str(path[-1]) if path else "value"
+            out.append(doc.problem(path, f"{field}: {_type_words(error)}", _type_hint(error),
+                                   reference="bad-value"))
+    return out
+
+
+def _missing_hint(key: str) -> str | None:
+    return {
+        "initial": "name the state entered first, e.g. `initial: <one of the states>`",
+        "outcomes": "list the machine's outcomes, e.g. `outcomes: [succeeded, failed]`",
+        "states": "add `states:` with at least one state",
+        "version": "start the file with `version: 1`",
+        "name": "give the mission a name, e.g. `name: fetch_cola`",
+        "attempts": "say how many runs in all, e.g. `attempts: 3`",
+        "seconds": "say how long, e.g. `seconds: 30`",
+        "times": "say how many times, e.g. `times: 3`",
+        "outcome": "`outcome: succeeded` or `outcome: failed`",
+    }.get(key)
+
+
+def _type_hint(error: dict[str, Any]) -> str | None:
+    ctx = error.get("ctx") or {}
+    if "expected" in ctx:
+        return f"expected {ctx['expected']}"
+    if error["type"] == "string_pattern_mismatch":
+        return "names are letters, digits and `_`, not starting with a digit"
+    return None
+
+
+def _state_kind_problem(doc: Document, path: Path_, value: Any) -> SourceProblem:
+    kinds = ", ".join(m.KIND_KEYS)
+    if isinstance(value, dict):
+        for key in value:
+            near = did_you_mean(str(key), m.KIND_KEYS, n=1)
+            if near and str(key) not in m.KIND_KEYS:
+                return doc.problem(path + (key,), f"unknown key {key!r}: a state needs one of {kinds}",
+                                   f"did you mean {near[0]!r}?", key=True, reference="state-kind")
+        return doc.problem(path, f"state {_describe(path[-1:])} has no kind: it needs one of {kinds}",
+                           "e.g. `skill: wait` with `params: {seconds: 1}`", reference="state-kind")
+    return doc.problem(path, f"a state must be a mapping, not {type(value).__name__}",
+                       "e.g. `{skill: wait, params: {seconds: 1}}`", reference="state-kind")
