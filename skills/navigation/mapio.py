@@ -1,0 +1,135 @@
+"""ROS ``map_server`` map files: a PGM (or PNG) image and a YAML description.
+
+The YAML keys are those of ``map_server``/Nav2's ``map_io``: ``image`` (relative to the YAML),
+``resolution`` (m/cell), ``origin`` ``[x, y, yaw]``, ``occupied_thresh``, ``free_thresh``,
+``negate`` and ``mode`` (``trinary``, ``scale`` or ``raw``). Loading follows ``map_io``: with
+``negate: 0`` a pixel ``p`` has occupancy ``(255 - p) / 255``; above ``occupied_thresh`` is
+occupied, below ``free_thresh`` free, anything between unknown. Saving follows ``map_saver``'s
+trinary output: free 254, occupied 0, unknown 205. Image row 0 is the top of the map, grid row 0
+the bottom, so the image is flipped both ways.
+
+Every problem in a YAML file is reported as ``file:line:column: message`` with a hint.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import cv2
+import numpy as np
+import yaml
+
+from engine.errors import SourceErrors, SourceProblem
+from skills.navigation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+
+MODES = ("trinary", "scale", "raw")
+
+
+def save_map(grid: OccupancyGrid, yaml_path: str | Path, image: str | None = None) -> Path:
+    """Write ``grid`` as ``yaml_path`` plus a trinary PGM beside it; returns the YAML path."""
+    yaml_path = Path(yaml_path)
+    image = image or yaml_path.with_suffix(".pgm").name
+    img = np.full(grid.shape, 205, dtype=np.uint8)
+    img[grid.data == FREE] = 254
+    img[grid.data >= int(round(grid.occupied_thresh * 100))] = 0
+    yaml_path.parent.mkdir(parents=True, exist_ok=True)
+    if not cv2.imwrite(str(yaml_path.parent / image), np.flipud(img)):
+        raise OSError(f"cannot write {yaml_path.parent / image}")
+    ox, oy, yaw = grid.origin
+    text = (
+        f"image: {image}\n"
+        f"mode: trinary\n"
+        f"resolution: {grid.resolution:g}\n"
+        f"origin: [{ox:g}, {oy:g}, {yaw:g}]\n"
+        f"negate: 0\n"
+        f"occupied_thresh: {grid.occupied_thresh:g}\n"
+        f"free_thresh: {grid.free_thresh:g}\n"
+    )
+    yaml_path.write_text(text)
+    return yaml_path
+
+
+def _problem(path: Path, node: yaml.Node | None, message: str, hint: str) -> SourceProblem:
+    line, col = (node.start_mark.line + 1, node.start_mark.column + 1) if node is not None else (1, 1)
+    return SourceProblem(str(path), line, col, message, hint, "map-yaml")
+
+
+def load_map(yaml_path: str | Path) -> OccupancyGrid:
+    """Read a ``map_server`` YAML (and its image) into an :class:`OccupancyGrid`."""
+    path = Path(yaml_path)
+    try:
+        text = path.read_text()
+    except OSError as exc:
+        raise SourceErrors([_problem(path, None, f"cannot read map file: {exc.strerror}",
+                                     "give the .yaml of a map saved by `homebot map build` or ROS map_saver")]) from exc
+    try:
+        root = yaml.compose(text)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark
+        raise SourceErrors([SourceProblem(str(path), (mark.line + 1) if mark else 1, (mark.column + 1) if mark else 1,
+                                          f"not valid YAML: {exc.problem}", "fix the YAML syntax", "map-yaml")]) from exc
+    if not isinstance(root, yaml.MappingNode):
+        raise SourceErrors([_problem(path, root, "a map file is a mapping of keys",
+                                     "keys: image, resolution, origin, occupied_thresh, free_thresh, negate, mode")])
+    nodes = {k.value: v for k, v in root.value}
+    data = yaml.safe_load(text)
+    problems: list[SourceProblem] = []
+    known = {"image", "resolution", "origin", "occupied_thresh", "free_thresh", "negate", "mode"}
+    for key_node, _ in root.value:
+        if key_node.value not in known:
+            problems.append(_problem(path, key_node, f"unknown key {key_node.value!r}", f"known keys: {', '.join(sorted(known))}"))
+    for key in ("image", "resolution", "origin"):
+        if key not in data:
+            problems.append(_problem(path, root, f"missing required key {key!r}", "map_server needs image, resolution and origin"))
+
+    def number(key: str, default: float, lo: float, hi: float) -> float:
+        value = data.get(key, default)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not lo <= value <= hi:
+            problems.append(_problem(path, nodes.get(key), f"{key} must be a number in [{lo:g}, {hi:g}], got {value!r}",
+                                     f"e.g. {key}: {default}"))
+            return default
+        return float(value)
+
+    res = number("resolution", 0.05, 1e-6, 1e6) if "resolution" in data else 0.05
+    if "resolution" in data and data["resolution"] == 0:
+        problems.append(_problem(path, nodes.get("resolution"), "resolution must be > 0", "e.g. resolution: 0.05"))
+    occ = number("occupied_thresh", 0.65, 0.0, 1.0)
+    fre = number("free_thresh", 0.196, 0.0, 1.0)
+    negate = data.get("negate", 0)
+    if negate not in (0, 1, True, False):
+        problems.append(_problem(path, nodes.get("negate"), f"negate must be 0 or 1, got {negate!r}", "negate: 0"))
+    mode = data.get("mode", "trinary")
+    if mode not in MODES:
+        problems.append(_problem(path, nodes.get("mode"), f"unknown mode {mode!r}", f"one of {', '.join(MODES)}"))
+    origin = data.get("origin", [0, 0, 0])
+    if "origin" in data and not (isinstance(origin, list) and len(origin) == 3
+                                 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in origin)):
+        problems.append(_problem(path, nodes.get("origin"), f"origin must be [x, y, yaw], got {origin!r}", "origin: [-5.0, -5.0, 0.0]"))
+        origin = [0, 0, 0]
+    image = data.get("image")
+    img = None
+    if image is not None:
+        ipath = (path.parent / str(image)) if not Path(str(image)).is_absolute() else Path(str(image))
+        img = cv2.imread(str(ipath), cv2.IMREAD_GRAYSCALE) if ipath.is_file() else None
+        if img is None:
+            problems.append(_problem(path, nodes.get("image"), f"cannot read image {str(image)!r}",
+                                     "the image path is relative to the YAML file; PGM and PNG are supported"))
+    if fre >= occ:
+        problems.append(_problem(path, nodes.get("free_thresh"), f"free_thresh {fre:g} must be below occupied_thresh {occ:g}",
+                                 "the defaults are free_thresh: 0.196, occupied_thresh: 0.65"))
+    if problems:
+        raise SourceErrors(problems)
+    assert img is not None
+    img = np.flipud(img).astype(np.float64)
+    if mode == "raw":
+        grid = np.clip(img, -1, 100).astype(np.int8)
+        grid[img > 100] = UNKNOWN
+    else:
+        p = img / 255.0 if negate else (255.0 - img) / 255.0
+        grid = np.full(img.shape, UNKNOWN, dtype=np.int8)
+        grid[p > occ] = OCCUPIED
+        grid[p < fre] = FREE
+        if mode == "scale":
+            mid = (p >= fre) & (p <= occ)
+            grid[mid] = np.round(99 * (p[mid] - fre) / (occ - fre)).astype(np.int8)
+    return OccupancyGrid(grid, res, tuple(origin), occ, fre, meta={"yaml": str(path), "image": str(image)})
