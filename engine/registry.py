@@ -75,14 +75,25 @@ def _skills_in(module: ModuleType) -> list[type[Skill]]:
     return found
 
 
+_broken: dict[str, str] = {}
+
+
 @cache
 def skills() -> dict[str, type[Skill]]:
-    """Every registered skill by alias. Two skills claiming one alias is an error naming both."""
+    """Every registered skill by alias. Two skills claiming one alias is an error naming both.
+
+    A skill plug-in that fails to import does not hide the others: it is left out and listed by
+    :func:`broken_plugins`, and looking up an unknown skill names it in the hint.
+    """
     table: dict[str, type[Skill]] = {}
     for ep in _group("homebot.skills").values():
-        module = ep.load()
-        if not isinstance(module, ModuleType):
-            module = importlib.import_module(ep.value)
+        try:
+            module = ep.load()
+            if not isinstance(module, ModuleType):
+                module = importlib.import_module(ep.value)
+        except Exception as exc:  # noqa: BLE001 - a broken plug-in is reported, not fatal
+            _broken[ep.name] = f"skill plug-in {ep.name!r} ({ep.value}) failed to import: {type(exc).__name__}: {exc}"
+            continue
         for cls in _skills_in(module):
             if cls.name in table and table[cls.name] is not cls:
                 other = table[cls.name]
@@ -95,11 +106,20 @@ def skills() -> dict[str, type[Skill]]:
     return table
 
 
+def broken_plugins() -> dict[str, str]:
+    """Skill plug-ins that failed to import, with the reason (after :func:`skills` ran)."""
+    skills()
+    return dict(_broken)
+
+
 def skill(name: str) -> type[Skill]:
     """The skill class registered as ``name``."""
     table = skills()
     if name not in table:
-        raise NotAvailable(f"unknown skill {name!r}", hint=unknown_name_hint(name, set(table), "skills"))
+        hint = unknown_name_hint(name, set(table), "skills")
+        if _broken:
+            hint += "; not loaded: " + "; ".join(_broken.values())
+        raise NotAvailable(f"unknown skill {name!r}", hint=hint)
     return table[name]
 
 
