@@ -183,7 +183,7 @@ class ForceOutcomeState(_StateBase):
     """Whatever the child ends with, report ``outcome``."""
 
     force_outcome: "State"
-    outcome: Literal["succeeded", "failed"]
+    outcome: Name = Field(description="the outcome to report: succeeded, failed or any name")
 
 
 def state_kind(value: Any) -> str | None:

@@ -61,6 +61,7 @@ class Document:
 
     file: str
     data: Any
+    source_lines: list[str] = field(default_factory=list)
     values: dict[Path_, Mark] = field(default_factory=dict)
     keys: dict[Path_, Mark] = field(default_factory=dict)
 
@@ -197,7 +198,7 @@ def load_text(text: str | bytes, file: str = "<string>") -> Document:
     elif len(text.encode("utf-8", "surrogatepass")) > MAX_BYTES:
         raise SourceErrors([SourceProblem(file, 1, 1, f"file is larger than the {MAX_BYTES}-byte limit",
                                           "split the mission into machines and `include:` them", "too-large")])
-    doc = Document(file, None)
+    doc = Document(file, None, text.splitlines())
     loader = _NoAliasComposer(text)
     try:
         node = loader.get_single_node()

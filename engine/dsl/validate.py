@@ -35,22 +35,42 @@ from engine.errors import SourceErrors, SourceProblem
 from engine.registry import did_you_mean
 from engine.skill import FAILED, SUCCEEDED, Skill
 
-REF = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_.]*)$")
-"""A parameter value that is exactly ``$key`` reads blackboard entry ``key`` (``$$`` escapes a ``$``)."""
+KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
+"""What a blackboard key looks like."""
 
 COMPOSITE_OUTCOMES = (SUCCEEDED, FAILED)
-"""What every composite and decorator ends with."""
+"""What every composite (and ``invert``) ends with."""
+
+TIMEOUT = "timeout"
+"""The outcome a ``timeout`` decorator adds to its child's."""
 
 _MISSION = TypeAdapter(m.Mission)
 
 
 def reference(value: Any) -> str | None:
-    """The blackboard key a parameter value refers to, or None for a literal."""
-    if isinstance(value, str):
-        found = REF.match(value)
-        if found:
-            return found.group(1)
+    """The blackboard key a parameter value refers to, or None for a literal.
+
+    The runtime's rule (:func:`engine.node.resolve_refs`): a string ``$key`` is a reference,
+    ``$$text`` is the literal ``$text``.
+    """
+    if isinstance(value, str) and value.startswith("$") and len(value) > 1 and not value.startswith("$$"):
+        return value[1:]
     return None
+
+
+def nested_references(value: Any, path: Path_ = ()) -> list[tuple[str, Path_]]:
+    """Every ``$key`` inside a value (lists and mappings at any depth), with its path."""
+    key = reference(value)
+    if key is not None:
+        return [(key, path)]
+    found: list[tuple[str, Path_]] = []
+    if isinstance(value, dict):
+        for k, v in value.items():
+            found.extend(nested_references(v, path + (k,)))
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            found.extend(nested_references(v, path + (i,)))
+    return found
 
 
 def success_outcomes(machine: m.Machine) -> list[str]:
@@ -152,6 +172,7 @@ class _FileChecker:
         self.provided: set[str] = set()
         self.reads: list[_Access] = []
         self.writes: list[_Access] = []
+        self.types: dict[str, tuple[str, str]] = {}
 
     def problem(self, path: Path_, message: str, hint: str | None = None, *, key: bool = False,
                 reference: str = "invalid") -> None:
@@ -168,10 +189,8 @@ class _FileChecker:
             self.check_queue(mission)
         else:
             self.check_machine(mission, ())
-        for out_key in mission.outputs:
-            pass
         self.check_dataflow()
-        self.mf.key_types = {k: t for k, (t, _) in self.declared.items()}
+        self.mf.key_types = {k: t for k, (t, _) in self.types.items()}
 
     def declare(self, key: str, decl: m.KeyDecl, path: Path_) -> None:
         if decl.has_default and not matches(decl.default, decl.type):
@@ -230,9 +249,12 @@ class _FileChecker:
                                  _near(target, sorted(targets), "states and outcomes"),
                                  reference="unknown-target")
             for outcome in outcomes or ():
-                if outcome not in state.transitions:
+                if outcome not in state.transitions and outcome in machine.outcomes:
+                    edges[name].add(outcome)  # the runtime's rule: an unmapped machine outcome ends the machine
+                elif outcome not in state.transitions:
                     self.problem(spath, f"outcome {outcome!r} of state {name!r} has no transition",
-                                 f"add `{outcome}: <state or machine outcome>` under `transitions:`",
+                                 f"add `{outcome}: <state or machine outcome>` under `transitions:` (an "
+                                 "outcome named like one of the machine's outcomes needs none)",
                                  key=True, reference="missing-transition")
         seen = {machine.initial} if machine.initial in machine.states else set()
         todo = list(seen)
@@ -268,6 +290,7 @@ class _FileChecker:
         if isinstance(state, m.IncludeState):
             return self.include(state, path)
         names: set[str] = set()
+        child_outcomes: tuple[str, ...] | None = None
         for step, child in m.children(state):
             cpath = path + (kind, step) if isinstance(step, int) else path + (step,)
             if isinstance(step, int):
@@ -276,8 +299,8 @@ class _FileChecker:
                     self.problem(cpath, f"two children of this {kind} are named {cname!r}",
                                  "give them distinct `name:`s", reference="duplicate-child")
                 names.add(cname)
-            self.state(child, cpath, in_machine=False)
-        return COMPOSITE_OUTCOMES
+            child_outcomes = self.state(child, cpath, in_machine=False)
+        return decorated_outcomes(state, child_outcomes)
 
     def actions(self, actions: list[m.Action], path: Path_) -> None:
         for i, action in enumerate(actions):
@@ -290,16 +313,26 @@ class _FileChecker:
                          reference="unknown-skill")
             return None
         self.mf.skills[path] = cls
+        expressions = expression_params(cls)
+        for pname in expressions & set(params):
+            self.expression(params[pname], path + ("params", pname), f"parameter {pname!r} of skill {name!r}")
+        params = {p: v for p, v in params.items() if p not in expressions}
         refs = {p: reference(v) for p, v in params.items() if reference(v)}
-        literal = {p: (v[1:] if isinstance(v, str) and v.startswith("$$") else v)
-                   for p, v in params.items() if p not in refs}
+        nested = {p: nested_references(v) for p, v in params.items() if p not in refs and nested_references(v)}
+        literal = {p: _unescape(v) for p, v in params.items() if p not in refs and p not in nested}
+        for key, kpath in [(k, (p,)) for p, k in refs.items()] + [(k, (p,) + q) for p, ks in nested.items()
+                                                                  for k, q in ks]:
+            if not KEY.match(key):
+                self.problem(path + ("params",) + kpath, f"{'$' + key!r} is not a blackboard reference",
+                             "keys are letters, digits, `_` and `.`; write `$$` for a literal `$`",
+                             reference="bad-reference")
         fields = cls.Params.model_fields
         try:
             cls.Params.model_validate(literal)
         except ValidationError as exc:
             for error in exc.errors(include_url=False):
                 loc = tuple(error["loc"])
-                if error["type"] == "missing" and loc and loc[0] in refs:
+                if loc and (loc[0] in refs or loc[0] in nested or loc[0] in expressions):
                     continue
                 ppath = path + ("params",) + loc
                 if error["type"] == "missing":
@@ -321,6 +354,10 @@ class _FileChecker:
                 continue
             self.reads.append(_Access(key, annotation_names(finfo.annotation), path + ("params", param),
                                       f"parameter {param!r} of skill {name!r}"))
+        for param, found in nested.items():
+            for key, q in found:
+                self.reads.append(_Access(key, "any", path + ("params", param) + q,
+                                          f"parameter {param!r} of skill {name!r}"))
         for port in remap:
             if port not in cls.inputs and port not in cls.outputs:
                 self.problem(path + ("remap", port), f"skill {name!r} has no port {port!r}",
@@ -332,17 +369,32 @@ class _FileChecker:
         for port, tp in cls.outputs.items():
             self.writes.append(_Access(remap.get(port, port), type_name(tp), path + (("remap", port) if port in remap
                                        else ("skill",)), f"output {port!r} of skill {name!r}"))
-        dynamic = getattr(cls, "blackboard_ports", None)
-        if callable(dynamic) and not refs:
-            try:
-                extra_in, extra_out = dynamic(literal)
-            except Exception:  # noqa: BLE001 - a bad literal is already reported by Params
-                extra_in, extra_out = {}, {}
-            for key, tp in extra_in.items():
-                self.reads.append(_Access(key, type_name(tp), path + ("params",), f"skill {name!r}"))
-            for key, tp in extra_out.items():
-                self.writes.append(_Access(key, type_name(tp), path + ("params",), f"skill {name!r}"))
+        for key, tp in dynamic_writes(cls, literal).items():
+            self.writes.append(_Access(key, tp, path + ("params",), f"skill {name!r}"))
         return cls
+
+    def expression(self, text: Any, path: Path_, what: str) -> None:
+        """A condition parameter: compile it here (error at its column), record the keys it reads."""
+        from engine.expr import ExprError, compile_expr
+
+        try:
+            expr = compile_expr(text)
+        except ExprError as exc:
+            mark = self.doc.where(path)
+            column = mark.column + (exc.column or 1) - 1 + (1 if self._quoted(path) else 0)
+            self.v.problems.append(SourceProblem(self.doc.file, mark.line, column, f"{what}: {exc.message}",
+                                                 exc.hint, "bad-expression"))
+            return
+        for key in expr.keys:
+            self.reads.append(_Access(key, "any", path, what))
+
+    def _quoted(self, path: Path_) -> bool:
+        mark = self.doc.where(path)
+        lines = self.doc.source_lines
+        if 0 < mark.line <= len(lines):
+            line = lines[mark.line - 1]
+            return mark.column - 1 < len(line) and line[mark.column - 1] in "'\""
+        return False
 
     def include(self, state: m.IncludeState, path: Path_) -> tuple[str, ...] | None:
         target = (self.mf.path.parent / state.include)
@@ -425,6 +477,7 @@ class _FileChecker:
         written = set(self.provided) | {w.key for w in self.writes}
         known = sorted(set(self.declared) | written)
         types: dict[str, tuple[str, str]] = {k: (t, "declared") for k, (t, _) in self.declared.items()}
+        self.types = types
         for w in self.writes:
             have = types.get(w.key)
             wtype = w.type if isinstance(w.type, str) else "any"
@@ -450,6 +503,78 @@ class _FileChecker:
             if key not in written:
                 self.problem(("outputs", key), f"output {key!r} is never written", "give it a default, or "
                              "write it from a state", key=True, reference="unwritten-output")
+
+
+def expression_params(cls: type[Skill]) -> set[str]:
+    """Parameters of a skill that hold an :mod:`engine.expr` condition, not a value or a reference.
+
+    A skill declares them as ``expression_params = ("condition",)``; the built-in ``check``
+    skill is known here (its ``condition`` reads ``$keys`` inside the text).
+    """
+    declared = getattr(cls, "expression_params", None)
+    if declared is not None:
+        return set(declared)
+    if cls.name == "check" and cls.__module__ == "engine.builtin_skills":
+        return {"condition"}
+    return set()
+
+
+def dynamic_writes(cls: type[Skill], literal: dict[str, Any]) -> dict[str, str]:
+    """Blackboard keys a skill writes that depend on its parameters (``set``'s ``key``).
+
+    A skill can declare them with a classmethod ``dynamic_outputs(params: dict) -> {key: type}``;
+    the built-in ``set`` skill is known here: it writes ``key`` with the type of ``value``.
+    """
+    hook = getattr(cls, "dynamic_outputs", None)
+    if callable(hook):
+        try:
+            return {k: type_name(t) for k, t in hook(literal).items()}
+        except Exception:  # noqa: BLE001 - a bad literal is already reported by Params
+            return {}
+    if cls.name == "set" and cls.__module__ == "engine.builtin_skills":
+        key = literal.get("key")
+        if isinstance(key, str):
+            return {key: value_name(literal["value"]) if "value" in literal else "any"}
+    return {}
+
+
+def decorated_outcomes(state: BaseModel, child: tuple[str, ...] | None) -> tuple[str, ...] | None:
+    """The outcomes of a composite or decorator, as the runtime's nodes define them.
+
+    Composites and ``invert`` end in succeeded/failed; ``retry`` and ``repeat`` pass their child's
+    outcome through; ``timeout`` adds ``timeout``; ``force_outcome`` has just its outcome.
+    """
+    if isinstance(state, m.InvertState) or m.kind_of(state) in m.COMPOSITES:
+        return COMPOSITE_OUTCOMES
+    if isinstance(state, m.ForceOutcomeState):
+        return (state.outcome,)
+    if child is None:
+        return None
+    if isinstance(state, m.TimeoutState):
+        return child if TIMEOUT in child else child + (TIMEOUT,)
+    return child
+
+
+def decorated_name(child: BaseModel) -> str:
+    """The name of a decorator's child: its ``name:``, else its skill, file stem or kind."""
+    explicit = getattr(child, "name", None)
+    if explicit:
+        return explicit
+    if isinstance(child, m.SkillState):
+        return child.skill
+    if isinstance(child, m.IncludeState):
+        return Path(child.include).stem
+    return m.kind_of(child)
+
+
+def _unescape(value: Any) -> Any:
+    if isinstance(value, str) and value.startswith("$$"):
+        return value[1:]
+    if isinstance(value, dict):
+        return {k: _unescape(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_unescape(v) for v in value]
+    return value
 
 
 def child_name(child: BaseModel, index: int) -> str:

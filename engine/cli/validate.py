@@ -1,0 +1,60 @@
+"""``homebot validate FILE...``: prove mission files sound before anything moves.
+
+Every problem of every file is printed at once as ``file:line:column: message`` with a hint
+line (the form editors and CI annotate), then a count; exit status 1 when there is any.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+
+from engine.cli import status
+from engine.errors import SourceErrors
+
+SUMMARY = "check mission files; report every problem as file:line:column"
+DESCRIPTION = """\
+Check mission files (and every file they include or whose task machines they use): YAML syntax,
+unknown keys, unknown skills, skill parameters, transitions, unreachable states, missing
+transitions, the initial state, blackboard keys read but never written, port types across
+remaps, include cycles. All problems are reported at once; nothing is run."""
+EPILOG = """\
+examples:
+  homebot validate missions/demo.yaml
+  homebot validate missions/*.yaml missions/tasks/*.yaml
+  homebot validate --jsonl missions/demo.yaml     # one JSON object per problem, for tools"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = EPILOG
+    parser.add_argument("files", nargs="+", metavar="FILE", help="mission files to check")
+    parser.add_argument("--jsonl", action="store_true",
+                        help="print one JSON object per problem (file, line, column, message, hint, reference)")
+    parser.add_argument("-q", "--quiet", action="store_true", help="print nothing when the files are valid")
+
+
+def run(args: argparse.Namespace) -> int:
+    from engine.dsl.validate import validate
+
+    try:
+        files = validate(args.files)
+    except SourceErrors as exc:
+        if args.jsonl:
+            for p in exc.problems:
+                print(json.dumps({"file": p.file, "line": p.line, "column": p.column, "message": p.message,
+                                  "hint": p.hint, "reference": p.reference}))
+        else:
+            print(exc.render(), file=sys.stderr)
+        return status.FAILURE
+    if not args.quiet:
+        for mf in files:
+            what = "task queue" if mf.is_queue else "machine"
+            line = {"file": str(mf.path), "ok": True, "name": mf.mission.name, "kind": what}
+            if args.jsonl:
+                print(json.dumps(line))
+            else:
+                print(f"ok  {mf.path}  ({what} {mf.mission.name!r}, {len(mf.skills)} skill uses, "
+                      f"{len(mf.includes)} includes)")
+    return status.SUCCESS

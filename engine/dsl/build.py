@@ -1,0 +1,186 @@
+"""The builder: a validated :class:`~engine.dsl.validate.MissionFile` -> the runtime's nodes.
+
+Only files the validator proved sound reach this module, so it maps one to one and never has to
+report a user's mistake: a machine becomes an :class:`engine.fsm.StateMachine`, a skill state an
+:class:`engine.node.SkillNode`, composites and decorators their :mod:`engine.bt` classes.
+
+Scopes, as the runtime defines them (:mod:`engine.blackboard`): each machine owns a scope; reads
+fall through to enclosing scopes, writes stay in the scope unless the key is a port.
+
+* A **file** (the mission, an included machine, a task machine) is a machine whose ports are its
+  ``inputs`` and ``outputs``, remapped by the including state's ``remap``. An input with a default
+  that the includer does not remap is a local key holding that default (so a default never
+  overwrites the caller's value); ``blackboard:`` keys are local, with their defaults written
+  on each entry.
+* An **inline** ``machine:`` shares its file's keys: every key of the file's scope that it does
+  not declare itself is a port with the identity remap, so its writes reach the file's scope.
+* ``retry: {attempts: N}`` is the runtime's ``Retry(retries=N-1)``: attempts count every run.
+
+:func:`task_factory` builds the machine of ``missions/tasks/<kind>.yaml`` for a task, with the
+task's ``args`` as the machine's inputs: the executor's ``machine_factory``.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from pydantic import BaseModel
+
+from engine.blackboard import TYPE_NAMES
+from engine.bt import Fallback, ForceOutcome, Invert, Parallel, Repeat, Retry, Sequence, Timeout
+from engine.dsl import model as m
+from engine.dsl.validate import MissionFile, child_name, decorated_name, expression_params, success_outcomes
+from engine.fsm import State, StateMachine
+from engine.node import Node, SkillNode
+
+
+def _params(cls: type, params: dict[str, Any]) -> dict[str, Any]:
+    """Raw parameters for a SkillNode; condition parameters are handed over compiled, so the
+    runtime never mistakes ``"$count >= 3"`` for a reference to a key named ``count >= 3``."""
+    exprs = expression_params(cls)
+    if not exprs:
+        return dict(params)
+    from engine.expr import compile_expr
+
+    return {k: compile_expr(v) if k in exprs and isinstance(v, str) else v for k, v in params.items()}
+
+
+def _types(decls: dict[str, m.KeyDecl]) -> dict[str, Any]:
+    return {k: TYPE_NAMES[d.type] for k, d in decls.items()}
+
+
+class Builder:
+    """Builds runtime nodes from validated files."""
+
+    def machine_of_file(self, mf: MissionFile, name: str, remap: dict[str, str] | None = None,
+                        args: dict[str, Any] | None = None) -> StateMachine:
+        """The machine of a whole file.
+
+        Args:
+            remap: from the including state (port -> outer key).
+            args: a task's arguments; then every input is a local key set to its argument (or
+                its default) on each entry, instead of a port.
+        """
+        mission = mf.mission
+        assert isinstance(mission, m.MachineMission)
+        remap = dict(remap or {})
+        if args is not None:
+            inputs: dict[str, Any] = {}
+        else:
+            inputs = {k: TYPE_NAMES[d.type] for k, d in mission.inputs.items()
+                      if not (d.has_default and k not in remap)}
+        local_inputs = {k: d for k, d in mission.inputs.items() if k not in inputs}
+        outputs = _types(mission.outputs)
+        types = {**_types(mission.blackboard), **_types(local_inputs)}
+        defaults = {k: d.default for k, d in {**local_inputs, **mission.blackboard}.items() if d.has_default}
+        defaults.update({k: d.default for k, d in mission.outputs.items() if d.has_default})
+        defaults.update(args or {})
+        return self._machine(mf, mission, (), name, inputs=inputs, outputs=outputs, remap=remap, types=types,
+                             defaults=defaults)
+
+    def _machine(self, mf: MissionFile, machine: m.Machine, path: tuple, name: str, **scope: Any) -> StateMachine:
+        states = []
+        for sname, state in machine.states.items():
+            spath = path + ("states", sname)
+            states.append(State(
+                node=self.node(mf, state, spath, sname),
+                transitions=dict(state.transitions),
+                on_entry=self._actions(mf, state.on_entry, spath + ("on_entry",)),
+                on_exit=self._actions(mf, state.on_exit, spath + ("on_exit",)),
+            ))
+        return StateMachine(
+            name, states, initial=machine.initial, outcomes=tuple(machine.outcomes),
+            success_outcomes=tuple(success_outcomes(machine)),
+            on_entry=self._actions(mf, machine.on_entry, path + ("on_entry",)),
+            on_exit=self._actions(mf, machine.on_exit, path + ("on_exit",)), **scope,
+        )
+
+    def _actions(self, mf: MissionFile, actions: list[m.Action], path: tuple) -> tuple[Node, ...]:
+        return tuple(SkillNode(mf.skills[path + (i,)], _params(mf.skills[path + (i,)], a.params), name=f"{a.skill}_{i}")
+                     for i, a in enumerate(actions))
+
+    def node(self, mf: MissionFile, state: BaseModel, path: tuple, name: str) -> Node:
+        """The runtime node of one state (recursively)."""
+        if isinstance(state, m.SkillState):
+            cls = mf.skills[path]
+            params = _params(cls, state.params)
+            if state.remap:  # a skill's ports are remapped by a one-state machine around it
+                return self._remapped_skill(cls, params, state.remap, name)
+            return SkillNode(cls, params, name=name)
+        if isinstance(state, m.MachineState):
+            inner = state.machine
+            own = set(inner.blackboard)
+            shared = {k: TYPE_NAMES.get(t, Any) for k, t in mf.key_types.items() if k not in own}
+            return self._machine(mf, inner, path + ("machine",), name, outputs=shared,
+                                 types=_types(inner.blackboard),
+                                 defaults={k: d.default for k, d in inner.blackboard.items() if d.has_default})
+        if isinstance(state, m.IncludeState):
+            return self.machine_of_file(mf.includes[path], name, state.remap)
+        kind = m.kind_of(state)
+        if kind in m.COMPOSITES:
+            kids = [self.node(mf, c, path + (kind, i), child_name(c, i)) for i, c in m.children(state)]
+            if isinstance(state, m.SequenceState):
+                return Sequence(name, kids, memory=state.memory)
+            if isinstance(state, m.FallbackState):
+                return Fallback(name, kids, memory=state.memory)
+            assert isinstance(state, m.ParallelState)
+            return Parallel(name, kids, success=state.policy.success, failure=state.policy.failure)
+        (step, child), = m.children(state)
+        inner_node = self.node(mf, child, path + (step,), decorated_name(child))
+        if isinstance(state, m.RetryState):
+            return Retry(name, inner_node, state.attempts - 1)
+        if isinstance(state, m.TimeoutState):
+            return Timeout(name, inner_node, state.seconds)
+        if isinstance(state, m.RepeatState):
+            return Repeat(name, inner_node, state.times)
+        if isinstance(state, m.InvertState):
+            return Invert(name, inner_node)
+        assert isinstance(state, m.ForceOutcomeState)
+        return ForceOutcome(name, inner_node, state.outcome)
+
+    def _remapped_skill(self, cls: type, params: dict[str, Any], remap: dict[str, str], name: str) -> Node:
+        ports_in = {k: v for k, v in cls.inputs.items() if k in remap}
+        ports_out = {k: v for k, v in cls.outputs.items() if k in remap}
+        leaf = SkillNode(cls, params, name=cls.name)
+        outcomes = tuple(cls.outcomes)
+        return StateMachine(name, [State(leaf, {o: o for o in outcomes})], initial=cls.name, outcomes=outcomes,
+                            success_outcomes=tuple(cls.success_outcomes), inputs=ports_in, outputs=ports_out,
+                            remap=dict(remap), max_steps=1)
+
+
+def build(mf: MissionFile, name: str | None = None) -> Node:
+    """The root node of a validated machine mission (a task-queue mission: see :func:`build_queue`)."""
+    ports = {k: k for k in mf.mission.inputs}  # the runner's global scope holds the inputs (--set)
+    return Builder().machine_of_file(mf, name or mf.mission.name, ports)
+
+
+def input_defaults(mf: MissionFile) -> dict[str, Any]:
+    """The defaults of a mission's inputs: what the global blackboard holds before a run starts."""
+    return {k: d.default for k, d in mf.mission.inputs.items() if d.has_default}
+
+
+def task_factory(tasks_dir: str | Path, skills: dict | None = None):
+    """The executor's ``machine_factory``: Task -> the machine of ``<tasks_dir>/<kind>.yaml``.
+
+    Each kind's file is validated once (on first use) and rebuilt per task, with the task's
+    ``args`` written as the machine's inputs. ``$key`` args are left for the runtime to resolve.
+    """
+    from engine.dsl.validate import Validator
+
+    folder = Path(tasks_dir)
+    cache: dict[str, MissionFile] = {}
+
+    def factory(task: Any) -> Node:
+        mf = cache.get(task.kind)
+        if mf is None:
+            (mf,) = [Validator(skills).validate(folder / f"{task.kind}.yaml")]
+            cache[task.kind] = mf
+        return build_task(mf, task)
+
+    return factory
+
+
+def build_task(mf: MissionFile, task: Any) -> Node:
+    """The machine of one task: its inputs are the task's args (written on each entry)."""
+    return Builder().machine_of_file(mf, task.kind, args=dict(task.args))
