@@ -39,13 +39,23 @@ class HierarchicalPlanner:
     """HPA* over a fixed free grid. ``cluster`` is the cluster side in cells; ``spacing`` the
     distance between transitions along a long entrance."""
 
-    def __init__(self, free: np.ndarray, cluster: int = 32, spacing: int = 6, exact: GridAStar | None = None) -> None:
+    def __init__(self, free: np.ndarray, cluster: int = 32, spacing: int = 3, exact: GridAStar | None = None,
+                 penalty: np.ndarray | None = None) -> None:
         self.free = np.asarray(free, dtype=bool)
         self.exact = exact if exact is not None else GridAStar(self.free, landmarks=0)
         self.cluster = cluster
         h, w = self.free.shape
         self._w = w + 2
         graph = self.exact.graph()
+        self._pen: np.ndarray | None = None
+        if penalty is not None:
+            # Symmetric clearance cost: step * (1 + mean penalty of its two cells), so the start
+            # and goal searches (which run outwards from each end) see the same costs.
+            pen = np.pad(np.asarray(penalty, dtype=float), 1).ravel()
+            graph = graph.tocoo()
+            rows, cols = graph.row, graph.col
+            graph = csr_matrix((graph.data * (1.0 + 0.5 * (pen[rows] + pen[cols])), (rows, cols)), shape=graph.shape)
+            self._pen = pen
         self._cluster_of = np.full((h + 2) * self._w, -1, dtype=np.int32)
         self._local_of = np.full((h + 2) * self._w, -1, dtype=np.int32)
         self._node_cell: list[int] = []
@@ -80,7 +90,12 @@ class HierarchicalPlanner:
                         inter_u.append(node(ca))
                         inter_v.append(node(cb))
         self._clusters: list[_Cluster] = []
-        edges_u, edges_v, edges_w = list(inter_u) + list(inter_v), list(inter_v) + list(inter_u), [1.0] * (2 * len(inter_u))
+        edges_u, edges_v = list(inter_u) + list(inter_v), list(inter_v) + list(inter_u)
+        if self._pen is None:
+            edges_w = [1.0] * (2 * len(inter_u))
+        else:
+            cross = (1.0 + 0.5 * (self._pen[self._node_cell_arr(inter_u)] + self._pen[self._node_cell_arr(inter_v)])).tolist()
+            edges_w = cross + cross
         node_cells = np.asarray(self._node_cell, dtype=np.int64)
         node_cluster = np.empty(len(node_cells), dtype=np.int32)
         for cr in range(rows):
@@ -115,6 +130,9 @@ class HierarchicalPlanner:
         self._eu = np.asarray(edges_u, dtype=np.int64)
         self._ev = np.asarray(edges_v, dtype=np.int64)
         self._ew = np.asarray(edges_w, dtype=np.float64)
+
+    def _node_cell_arr(self, nodes: list[int]) -> np.ndarray:
+        return np.asarray(self._node_cell, dtype=np.int64)[np.asarray(nodes, dtype=np.int64)]
 
     # -- query -------------------------------------------------------------------------------
     def plan(self, start: tuple[int, int], goal: tuple[int, int]) -> PlanResult | None:

@@ -1,0 +1,44 @@
+"""The motion parameters navigation needs from a robot description (never hard-coded here).
+
+The robots package owns the numbers (``robots/<name>/<name>.yaml``: footprint radius, inflation
+radius, speed and acceleration limits); this module only reads them through
+``robots.load_robot(name).base`` so the planner and controller are platform independent.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from engine.errors import NotAvailable
+
+
+@dataclass(frozen=True, slots=True)
+class BaseLimits:
+    """Footprint and holonomic-base limits (SI units)."""
+
+    radius: float
+    inflation_radius: float
+    max_linear_speed: float
+    max_angular_speed: float
+    max_linear_acceleration: float
+    max_angular_acceleration: float
+
+    @classmethod
+    def for_robot(cls, name: str) -> "BaseLimits":
+        """Read the limits of robot ``name`` from its description (``robots.load_robot``)."""
+        try:
+            from robots import load_robot  # type: ignore[attr-defined]
+        except ImportError as exc:
+            raise NotAvailable("robot descriptions are not available (robots.load_robot missing)",
+                               hint="install homebot with its robots package") from exc
+        base = load_robot(name).base
+        get = base.get if isinstance(base, dict) else (lambda k, d=None: getattr(base, k, d))
+        radius = float(get("footprint_radius", None) or get("radius"))
+        return cls(
+            radius=radius,
+            inflation_radius=float(get("inflation_radius", None) or radius),
+            max_linear_speed=float(get("max_linear_speed")),
+            max_angular_speed=float(get("max_angular_speed")),
+            max_linear_acceleration=float(get("max_linear_acceleration")),
+            max_angular_acceleration=float(get("max_angular_acceleration")),
+        )

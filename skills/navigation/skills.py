@@ -1,0 +1,1 @@
+"""Navigation skills (filled in below as the controller lands)."""
