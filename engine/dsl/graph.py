@@ -240,34 +240,65 @@ def to_dot(graph: Graph) -> str:
 
 
 def to_mermaid(graph: Graph) -> str:
-    """Mermaid ``stateDiagram-v2``; composite states for machines and composites (GitHub renders it)."""
+    """Mermaid ``stateDiagram-v2``: machines and composites are composite states (GitHub renders it).
+
+    Idiomatic Mermaid: an edge into a composite points at the composite and its first child is
+    marked ``[*] --> child`` inside it; a composite's transitions leave from the composite itself.
+    Machines keep one node per reached outcome, so ``succeeded`` and ``failed`` stay visible.
+    """
     lines = ["stateDiagram-v2", f"  %% {graph.title}"]
-    entries: set[str] = set()
+    alias: dict[str, str] = {}
+    owner: dict[str, str] = {}
+
+    def index(c: Cluster) -> None:
+        for n in c.nodes:
+            owner[n.id] = c.id
+            if n.kind == "entry":
+                alias[n.id] = "[*]" if c is graph.root else c.id
+            elif n.kind == "outcome" and c.kind not in ("machine", "include", "queue"):
+                alias[n.id] = c.id
+        for sub in c.clusters:
+            index(sub)
+
+    index(graph.root)
+    kinds = {n.id: n.kind for n in _nodes(graph.root)}
+    inner: dict[str, list[Edge]] = {}
+    outer: list[Edge] = []
+    for e in graph.edges:
+        if kinds.get(e.src) == "entry" and owner[e.src] != graph.root.id:
+            inner.setdefault(owner[e.src], []).append(e)
+        else:
+            outer.append(e)
 
     def label(text: str) -> str:
         return text.replace("\n", " · ").replace('"', "'")
 
     def cluster(c: Cluster, indent: str) -> None:
         for n in c.nodes:
-            if n.kind == "entry":
-                entries.add(n.id)
-                lines.append(f'{indent}state "·" as {n.id}')
-            else:
-                lines.append(f'{indent}state "{label(n.label)}" as {n.id}')
-                if n.kind == "outcome":
-                    lines.append(f"{indent}class {n.id} outcome")
+            if n.id in alias:
+                continue
+            lines.append(f'{indent}state "{label(n.label)}" as {n.id}')
+            if n.kind == "outcome":
+                lines.append(f"{indent}class {n.id} outcome")
+        for e in inner.get(c.id, []):
+            lines.append(f"{indent}[*] --> {e.dst}" + (f" : {label(e.label)}" if e.label else ""))
         for sub in c.clusters:
             lines.append(f'{indent}state "{label(sub.label)}" as {sub.id} {{')
             cluster(sub, indent + "  ")
             lines.append(f"{indent}}}")
 
     cluster(graph.root, "  ")
-    lines.append("  [*] --> root__entry" if "root__entry" in entries else "  [*] --> entry")  # queue / machine
-    for e in graph.edges:
-        arrow = "-->"
-        lines.append(f"  {e.src} {arrow} {e.dst}" + (f" : {label(e.label)}" if e.label else ""))
+    for e in outer:
+        src, dst = alias.get(e.src, e.src), alias.get(e.dst, e.dst)
+        lines.append(f"  {src} --> {dst}" + (f" : {label(e.label)}" if e.label else ""))
     lines.append("  classDef outcome fill:#f2f2f2,stroke:#888")
     return "\n".join(lines) + "\n"
+
+
+def _nodes(c: Cluster):
+    yield from c.nodes
+    for sub in c.clusters:
+        yield from _nodes(sub)
 
 
 def render(mf: MissionFile, fmt: str) -> str:

@@ -56,9 +56,11 @@ def global_blackboard(mf: MissionFile, overrides: dict[str, Any] | None = None) 
 
     An input with neither is a :class:`HomebotError` naming it; a value of the wrong type too.
     """
-    values = {**input_defaults(mf), **(overrides or {})}
     mission = mf.mission
-    for key, value in (overrides or {}).items():
+    overrides = {k: _typed(v, mission.inputs[k].type if k in mission.inputs else "any")
+                 for k, v in (overrides or {}).items()}
+    values = {**input_defaults(mf), **overrides}
+    for key, value in overrides.items():
         decl = mission.inputs.get(key)
         if decl is None:
             from engine.registry import unknown_name_hint
@@ -66,7 +68,7 @@ def global_blackboard(mf: MissionFile, overrides: dict[str, Any] | None = None) 
             raise HomebotError(f"mission {mission.name!r} has no input {key!r}",
                                hint=unknown_name_hint(key, set(mission.inputs), "inputs"))
         if not matches(value, decl.type):
-            raise HomebotError(f"input {key!r} is {decl.type}, but {value!r} is a {value_name(value)}",
+            raise HomebotError(f"input {key!r} is declared {decl.type}, but {value!r} is {value_name(value)}",
                                hint=f"pass --set {key}=<a {decl.type}>")
     missing = [k for k in mission.inputs if k not in values]
     if missing:
@@ -78,3 +80,15 @@ def global_blackboard(mf: MissionFile, overrides: dict[str, Any] | None = None) 
     for key, value in values.items():
         bb.set(key, value)
     return bb
+
+
+def _typed(text: Any, declared: str) -> Any:
+    """A ``--set`` value: the raw text for a str input, else the text read as YAML (3, true, [a, b])."""
+    if not isinstance(text, str) or declared == "str":
+        return text
+    import yaml
+
+    try:
+        return yaml.safe_load(text) if text else ""
+    except yaml.YAMLError:
+        return text

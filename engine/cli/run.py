@@ -1,0 +1,245 @@
+"""``homebot run MISSION``: validate, then run a mission on a backend, with a live view.
+
+Order matters and is the point of this command: the file (and everything it includes) is
+validated *before* the backend is created, so nothing moves until the mission is proven sound.
+The live view shows the active state path(s) and the task queue: a ``rich.live`` panel on a
+terminal, one plain line per change otherwise (CI logs), JSON Lines with ``--jsonl``.
+Exit status 0 only when the mission ends in one of its success outcomes.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from typing import Any
+
+from engine.cli import status
+from engine.errors import HomebotError, NotAvailable, SourceErrors
+
+SUMMARY = "run a mission on a backend (sim by default, or dry)"
+DESCRIPTION = """\
+Run a mission file: validate it (and everything it includes), build its machines, create the
+backend, then tick until the mission ends or --max-time passes. A live view shows the active
+state path and the task queue. Exit status 0 only when the mission ends in a success outcome."""
+EPILOG = """\
+examples:
+  homebot run missions/demo.yaml --backend dry
+  homebot run missions/demo.yaml --backend dry --trace demo.jsonl --set who=Ana
+  homebot run missions/gpsr.yaml --robot msr1 --world apartment --seed 3 --gui
+  homebot run missions/demo.yaml --backend dry --jsonl | jq .path"""
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = EPILOG
+    parser.add_argument("mission", metavar="MISSION", help="the mission file")
+    parser.add_argument("--backend", default="sim", help="backend: sim (PyBullet, default) or dry (no robot)")
+    parser.add_argument("--robot", default="hsr", help="robot: hsr (default) or msr1")
+    parser.add_argument("--world", default="apartment", help="world name or file (default: apartment)")
+    parser.add_argument("--trace", metavar="FILE", help="write the JSON Lines trace to FILE")
+    parser.add_argument("--seed", type=int, default=0, help="random seed of the backend (default 0)")
+    parser.add_argument("--gui", action="store_true", help="show the simulator's window")
+    parser.add_argument("--record", metavar="DIR", help="let the backend record the run into DIR")
+    parser.add_argument("--max-time", type=float, metavar="S", help="stop (halting the mission) after S seconds")
+    parser.add_argument("--period", type=float, default=None, metavar="S", help="tick period (default 0.05 s)")
+    parser.add_argument("--realtime", action="store_true", help="pace ticks to the wall clock")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="set a mission input (VALUE is read as YAML: 3, true, kitchen)")
+    parser.add_argument("--jsonl", action="store_true", help="print state changes and the result as JSON Lines")
+
+
+def _overrides(pairs: list[str]) -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for pair in pairs:
+        key, sep, text = pair.partition("=")
+        if not sep or not key:
+            raise HomebotError(f"--set {pair!r} is not KEY=VALUE", hint="e.g. --set who=Ana")
+        out[key] = text  # typed by the input's declaration (engine.dsl.mission.global_blackboard)
+    return out
+
+
+def _backend(args: argparse.Namespace) -> Any:
+    from engine.registry import backend_factory, names
+
+    try:
+        factory = backend_factory(args.backend)
+    except NotAvailable as exc:
+        if args.backend == "sim" and "sim" not in names("homebot.backends"):
+            raise NotAvailable("the `sim` backend is not installed",
+                               hint="run with `--backend dry` (no robot), or install the simulator "
+                                    "(`pip install -e .` once sim/backend.py exists)") from None
+        raise NotAvailable(exc.message, hint=(exc.hint or "") + "; `--backend dry` runs with no robot") from None
+    return factory(robot=args.robot, world=args.world, seed=args.seed, gui=args.gui, record=args.record)
+
+
+def run(args: argparse.Namespace) -> int:
+    from engine.clock import SimClock
+    from engine.dsl.mission import global_blackboard, load, root_node
+    from engine.runner import Runner
+    from engine.trace import Tracer
+
+    try:
+        mf = load(args.mission)
+    except SourceErrors as exc:
+        print(exc.render(), file=sys.stderr)
+        return status.FAILURE
+    root = root_node(mf)
+    blackboard = global_blackboard(mf, _overrides(args.set))
+    period = args.period if args.period is not None else None
+    if period is not None and not period > 0:
+        raise HomebotError(f"--period must be > 0, got {period}")
+    clock = SimClock(period) if period else SimClock()  # --realtime paces ticks; skill time stays simulated
+    view = _view(args)
+    backend = _backend(args)  # only now: the mission is proven sound
+    tracer = Tracer(args.trace) if args.trace else None
+    try:
+        runner = Runner(root, backend=backend, clock=clock, tracer=tracer, blackboard=blackboard,
+                        max_time=args.max_time, realtime=args.realtime,
+                        meta={"mission": mf.mission.name, "seed": args.seed, "backend": args.backend},
+                        hooks=[view.tick], log=view.log)
+        with view:
+            result = runner.run()
+        view.done(mf.mission.name, result)
+    finally:
+        backend.close()
+    return status.SUCCESS if result.succeeded else status.FAILURE
+
+
+def _view(args: argparse.Namespace) -> Any:
+    if args.jsonl:
+        return JsonView()
+    if sys.stdout.isatty():
+        return LiveView()
+    return PlainView()
+
+
+def _queue_lines(queue: Any) -> list[str]:
+    if queue is None:
+        return []
+    snap = queue.snapshot()
+    lines = [f"done  {r.task.brief()} -> {r.outcome}" for r in snap.records]
+    if snap.current is not None:
+        lines.append(f"now   {snap.current.brief()}")
+    lines += [f"next  {t.brief()}" for t in snap.pending]
+    if snap.paused:
+        lines.append("(paused)")
+    return lines
+
+
+class PlainView:
+    """One line per change of the active state paths, per log line and per task change (no TTY)."""
+
+    def __init__(self) -> None:
+        self._active: list[str] = []
+        self._current: Any = None
+        self.t = 0.0
+
+    def __enter__(self) -> "PlainView":
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        return None
+
+    def tick(self, info: Any) -> None:
+        self.t = info.t
+        if info.queue is not None:
+            snap = info.queue.snapshot()
+            current = snap.current.id if snap.current is not None else None
+            if current != self._current and snap.current is not None:
+                self._emit({"t": info.t, "task": snap.current.brief()})
+            self._current = current
+        if info.active != self._active:
+            self._active = list(info.active)
+            if info.active:
+                self._emit({"t": info.t, "active": list(info.active)})
+
+    def log(self, path: str, message: str) -> None:
+        self._emit({"t": self.t, "log": message, "path": path})
+
+    def _emit(self, event: dict[str, Any]) -> None:
+        t = f"{event['t']:9.2f}s"
+        if "task" in event:
+            print(f"{t}  task    {event['task']}", flush=True)
+        elif "log" in event:
+            print(f"{t}  log     {event['path']}: {event['log']}", flush=True)
+        else:
+            print(f"{t}  active  {' | '.join(event['active'])}", flush=True)
+
+    def done(self, name: str, result: Any) -> None:
+        word = "succeeded" if result.succeeded else "did not succeed"
+        print(f"mission {name!r} {word}: outcome {result.outcome!r} ({result.reason}) after {result.ticks} ticks, "
+              f"{result.time:.2f} s", flush=True)
+
+
+class JsonView(PlainView):
+    """The same events as :class:`PlainView`, as JSON Lines (``--jsonl``)."""
+
+    def _emit(self, event: dict[str, Any]) -> None:
+        print(json.dumps(event), flush=True)
+
+    def done(self, name: str, result: Any) -> None:
+        print(json.dumps({"mission": name, "outcome": result.outcome, "reason": result.reason,
+                          "succeeded": result.succeeded, "ticks": result.ticks, "time": result.time}), flush=True)
+
+
+class LiveView(PlainView):
+    """A rich.live panel: the clock, the active state paths, the task queue, the last log lines."""
+
+    REFRESH = 0.1
+    """Seconds of wall time between redraws (the panel, not the mission, reads wall time)."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        from rich.console import Console
+        from rich.live import Live
+
+        self.console = Console()
+        self.live = Live(console=self.console, auto_refresh=False, transient=False)
+        self.logs: list[str] = []
+        self.info: Any = None
+        self._last = 0.0
+
+    def __enter__(self) -> "LiveView":
+        self.live.__enter__()
+        return self
+
+    def __exit__(self, *exc: Any) -> None:
+        if self.info is not None:
+            self.live.update(self._render(), refresh=True)
+        self.live.__exit__(*exc)
+
+    def tick(self, info: Any) -> None:
+        import time
+
+        self.info = info
+        self.t = info.t
+        now = time.monotonic()
+        if now - self._last >= self.REFRESH:
+            self._last = now
+            self.live.update(self._render(), refresh=True)
+
+    def log(self, path: str, message: str) -> None:
+        self.logs = (self.logs + [f"{self.t:7.2f}s {path}: {message}"])[-6:]
+
+    def _render(self) -> Any:
+        from rich.console import Group
+        from rich.panel import Panel
+        from rich.text import Text
+
+        info = self.info
+        parts: list[Any] = [Text(f"t = {info.t:.2f} s   tick {info.tick}   {info.status}", style="bold")]
+        parts.append(Text("active: ", style="cyan") + Text("\n        ".join(info.active) or "-"))
+        queue = _queue_lines(info.queue)
+        if queue:
+            parts.append(Text("queue:", style="cyan"))
+            parts.extend(Text("  " + line) for line in queue)
+        if self.logs:
+            parts.append(Text("log:", style="cyan"))
+            parts.extend(Text("  " + line, style="dim") for line in self.logs)
+        return Panel(Group(*parts), title="homebot run", expand=False)
+
+    def done(self, name: str, result: Any) -> None:
+        style = "green" if result.succeeded else "red"
+        self.console.print(f"[{style}]mission {name!r}: outcome {result.outcome!r}[/] ({result.reason}) after "
+                           f"{result.ticks} ticks, {result.time:.2f} s")
