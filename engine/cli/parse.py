@@ -1,0 +1,62 @@
+"""``homebot parse``: GPSR command sentences into clauses and tasks.
+
+One sentence per argument, or one per line of standard input when none is given. ``--jsonl``
+prints one JSON object per input line (``ok``, ``method``, ``clauses``, ``tasks``, or ``error``,
+``position``, ``expected``, ``hint``); otherwise a rich rendering. Exit status 0 when every line
+parsed, 1 otherwise.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from collections.abc import Iterable, Iterator
+
+SUMMARY = "parse GPSR command sentences into clauses and tasks"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("sentences", nargs="*", metavar="SENTENCE",
+                        help="a command sentence (quote it); read from standard input when none is given")
+    parser.add_argument("--arena", metavar="FILE",
+                        help="arena YAML (rooms, locations, names, objects, categories); default: the simulated home's")
+    parser.add_argument("--jsonl", action="store_true", help="one JSON object per input line")
+
+
+def _lines(args: argparse.Namespace) -> Iterator[str]:
+    if args.sentences:
+        yield from args.sentences
+        return
+    for line in sys.stdin:
+        line = line.strip()
+        if line:
+            yield line
+
+
+def run(args: argparse.Namespace) -> int:
+    from engine.language import front_end
+
+    fe = front_end(args.arena)
+    all_ok = True
+    render = None
+    if not args.jsonl:
+        from engine.language.render import Renderer
+
+        render = Renderer()
+    for sentence in _lines(args):
+        u = fe.understand(sentence)
+        all_ok &= u.ok
+        if render is None:
+            sys.stdout.write(json.dumps(u.as_json(), ensure_ascii=False) + "\n")
+        else:
+            render.show(u)
+    return 0 if all_ok else 1
+
+
+def parse_all(sentences: Iterable[str], arena: str | None = None) -> list[dict]:
+    """The ``--jsonl`` objects of ``sentences`` (for scripts and tests)."""
+    from engine.language import front_end
+
+    fe = front_end(arena)
+    return [fe.understand(s).as_json() for s in sentences]

@@ -1,0 +1,265 @@
+"""Arena vocabularies: the names, rooms, locations, objects and categories of one competition.
+
+Teams get a new arena at every competition, so the vocabulary is data (DESIGN.md's arena file),
+never grammar text. An arena file holds only the five arena keys and any other key is an error;
+a simulated world file (``sim/worlds/*.yaml``) carries the same keys beside its geometry, and the
+loader reads the arena keys of a world file and leaves the rest to the simulator.
+
+Every problem is reported as ``file:line:column: message`` with a hint: the YAML is composed
+(not just loaded) so that each value keeps the line and column it was written at, and pydantic's
+error locations are mapped back onto them.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from functools import cached_property
+from pathlib import Path
+from typing import Any
+
+import yaml
+from pydantic import BaseModel, ConfigDict, ValidationError
+
+from engine.errors import SourceErrors, SourceProblem
+
+ARENA_KEYS = ("rooms", "locations", "names", "objects", "categories")
+
+
+class Location(BaseModel):
+    """A piece of furniture or a landmark; ``placement`` marks where objects can be put."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    name: str
+    room: str | None = None
+    placement: bool = False
+    category: str | None = None
+
+
+class ObjectEntry(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    name: str
+    category: str | None = None
+
+
+class Category(BaseModel):
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    singular: str
+    plural: str
+
+
+class ArenaModel(BaseModel):
+    """The five arena keys of DESIGN.md; unknown keys are errors in a pure arena file."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+    rooms: list[str] = []
+    locations: list[Location] = []
+    names: list[str] = []
+    objects: list[ObjectEntry] = []
+    categories: list[Category] = []
+
+
+@dataclass(frozen=True)
+class Arena:
+    """A validated vocabulary, with the canonical spelling of every name as written in the file."""
+
+    model: ArenaModel
+    source: str = "<arena>"
+    key: str = field(default="", compare=False)
+
+    @property
+    def rooms(self) -> list[str]:
+        return list(self.model.rooms)
+
+    @property
+    def locations(self) -> list[Location]:
+        return list(self.model.locations)
+
+    @cached_property
+    def names(self) -> list[str]:
+        """Person names, duplicates dropped (Eindhoven 2024 lists "Robin" twice)."""
+        return list(dict.fromkeys(self.model.names))
+
+    @property
+    def objects(self) -> list[ObjectEntry]:
+        return list(self.model.objects)
+
+    @property
+    def categories(self) -> list[Category]:
+        return list(self.model.categories)
+
+    @cached_property
+    def placements(self) -> list[str]:
+        return [loc.name for loc in self.model.locations if loc.placement]
+
+    @cached_property
+    def room_of(self) -> dict[str, str]:
+        return {loc.name: loc.room for loc in self.model.locations if loc.room}
+
+    @cached_property
+    def category_of(self) -> dict[str, str]:
+        """Object name -> plural category name."""
+        plural = {c.singular: c.plural for c in self.model.categories}
+        return {o.name: plural.get(o.category, o.category) for o in self.model.objects if o.category}
+
+    def word_classes(self) -> dict[str, list[str]]:
+        """Phrases of each arena word class the grammars refer to (``loc``, ``plcmt``, ``obj``...)."""
+        return {
+            "room": self.rooms,
+            "loc": [loc.name for loc in self.model.locations],
+            "plcmt": self.placements,
+            "name": self.names,
+            "obj": [o.name for o in self.model.objects],
+            "cat_sing": list(dict.fromkeys(c.singular for c in self.model.categories)),
+            "cat_plur": list(dict.fromkeys(c.plural for c in self.model.categories)),
+        }
+
+    def all_names(self) -> list[str]:
+        """Every arena phrase, for completion and did-you-mean hints."""
+        seen: dict[str, None] = {}
+        for phrases in self.word_classes().values():
+            seen.update(dict.fromkeys(phrases))
+        return list(seen)
+
+
+# ----------------------------------------------------------------------------------------------
+# YAML with positions
+
+
+def _compose(text: str, source: str) -> yaml.Node | None:
+    try:
+        return yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.MarkedYAMLError as exc:
+        mark = exc.problem_mark or exc.context_mark
+        line, col = (mark.line + 1, mark.column + 1) if mark else (1, 1)
+        raise SourceErrors(
+            [SourceProblem(source, line, col, f"YAML syntax error: {exc.problem}", hint="check indentation and quoting")]
+        ) from exc
+
+
+def _plain(node: yaml.Node, path: tuple, marks: dict[tuple, tuple[int, int]]) -> Any:
+    """Python data of ``node``, recording the (line, column) of every value and key by path."""
+    marks[path] = (node.start_mark.line + 1, node.start_mark.column + 1)
+    if isinstance(node, yaml.MappingNode):
+        out = {}
+        for key_node, value_node in node.value:
+            key = key_node.value
+            out[key] = _plain(value_node, path + (key,), marks)
+            marks[path + (key, "<key>")] = (key_node.start_mark.line + 1, key_node.start_mark.column + 1)
+        return out
+    if isinstance(node, yaml.SequenceNode):
+        return [_plain(item, path + (i,), marks) for i, item in enumerate(node.value)]
+    return yaml.SafeLoader(" ").construct_object(node, deep=True)
+
+
+def _mark(marks: dict[tuple, tuple[int, int]], loc: tuple, key: bool = False) -> tuple[int, int]:
+    if key and loc + ("<key>",) in marks:
+        return marks[loc + ("<key>",)]
+    while loc and loc not in marks:
+        loc = loc[:-1]
+    return marks.get(loc, (1, 1))
+
+
+_HINTS = {
+    "extra_forbidden": "an arena file holds only rooms, locations, names, objects and categories "
+    "(a location: name, room, placement, category; an object: name, category; a category: singular, plural)",
+    "missing": "add the key",
+    "string_type": "write the name as a plain string",
+    "bool_type": "placement is true or false",
+    "bool_parsing": "placement is true or false",
+    "list_type": "write a YAML list",
+}
+
+
+def is_world_file(path: Path) -> bool:
+    """A sim world file (geometry beside the arena keys): one living in the default world's folder."""
+    try:
+        from engine.registry import load
+
+        default = Path(load("homebot.arenas", "default", "arena")())
+    except Exception:  # noqa: BLE001 - without the plug-in every file is a pure arena file
+        return False
+    return path.resolve().parent == default.resolve().parent
+
+
+def load_arena(path: str | Path, world: bool | None = None) -> Arena:
+    """Load and validate an arena (or the arena keys of a world file, ``world=True``).
+
+    ``world=None`` decides from where the file lives (:func:`is_world_file`).
+    """
+    path = Path(path)
+    source = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise SourceErrors([SourceProblem(source, 1, 1, f"cannot read arena file: {exc.strerror}",
+                                          hint="give the path of a YAML arena file")]) from exc
+    if world is None:
+        world = is_world_file(path)
+    return parse_arena(text, source, world=world)
+
+
+def parse_arena(text: str, source: str = "<arena>", world: bool = False) -> Arena:
+    """Validate arena YAML ``text``; errors name ``source`` with line and column."""
+    node = _compose(text, source)
+    marks: dict[tuple, tuple[int, int]] = {}
+    data = _plain(node, (), marks) if node is not None else {}
+    if not isinstance(data, dict):
+        raise SourceErrors([SourceProblem(source, 1, 1, "an arena file is a mapping of rooms, locations, names, "
+                                          "objects and categories", hint=_HINTS["extra_forbidden"])])
+    if world:
+        data = {k: v for k, v in data.items() if k in ARENA_KEYS}
+    problems: list[SourceProblem] = []
+    try:
+        model = ArenaModel.model_validate(data)
+    except ValidationError as exc:
+        for err in exc.errors():
+            loc = tuple(err["loc"])
+            line, col = _mark(marks, loc, key=err["type"] == "extra_forbidden")
+            where = ".".join(str(p) for p in loc)
+            message = f"{where}: {err['msg'].lower()}" if where else err["msg"].lower()
+            if err["type"] == "extra_forbidden":
+                message = f"unknown key {loc[-1]!r}" + (f" in {'.'.join(str(p) for p in loc[:-1])}" if len(loc) > 1 else "")
+            problems.append(SourceProblem(source, line, col, message, hint=_HINTS.get(err["type"])))
+        raise SourceErrors(problems) from None
+    problems.extend(_cross_check(model, marks, source))
+    if problems:
+        raise SourceErrors(problems)
+    return Arena(model=model, source=source)
+
+
+def _cross_check(model: ArenaModel, marks: dict, source: str) -> list[SourceProblem]:
+    """References between keys: a location's room and an object's category must exist."""
+    from engine.registry import did_you_mean
+
+    problems = []
+    rooms = set(model.rooms)
+    cats = {c.singular for c in model.categories} | {c.plural for c in model.categories}
+    seen: dict[str, int] = {}
+    for i, loc in enumerate(model.locations):
+        if loc.room is not None and loc.room not in rooms:
+            near = did_you_mean(loc.room, rooms)
+            problems.append(SourceProblem(source, *_mark(marks, ("locations", i, "room")),
+                                          f"location {loc.name!r} is in unknown room {loc.room!r}",
+                                          hint=f"did you mean {near[0]!r}?" if near else "add the room to rooms"))
+        if loc.category is not None and cats and loc.category not in cats:
+            problems.append(SourceProblem(source, *_mark(marks, ("locations", i, "category")),
+                                          f"location {loc.name!r} has unknown category {loc.category!r}",
+                                          hint="use a singular or plural name from categories"))
+        if loc.name.lower() in seen:
+            problems.append(SourceProblem(source, *_mark(marks, ("locations", i, "name")),
+                                          f"location {loc.name!r} is listed twice", hint="remove one of them"))
+        seen[loc.name.lower()] = i
+    for i, obj in enumerate(model.objects):
+        if obj.category is not None and obj.category not in cats:
+            near = did_you_mean(obj.category, cats)
+            problems.append(SourceProblem(source, *_mark(marks, ("objects", i, "category")),
+                                          f"object {obj.name!r} has unknown category {obj.category!r}",
+                                          hint=f"did you mean {near[0]!r}?" if near else "add it to categories"))
+    return problems
+
+
+def default_arena_path() -> Path:
+    """The default simulated world's file, found through the ``homebot.arenas`` registry."""
+    from engine.registry import load
+
+    return Path(load("homebot.arenas", "default", "arena")())

@@ -1,0 +1,269 @@
+"""Build a parser for one grammar and one arena: grammar text + generated word-class rules.
+
+The ``.lark`` files hold structure only. At build time this module adds, for the arena at hand,
+one ``%declare``d terminal per phrase signature (see :mod:`engine.language.lexicon`) and one
+rule per word class (``loc: W_LOC | W_LOC__PLCMT``), then builds an LALR(1) parser whose lexer is
+:class:`PhraseLexer`: longest match over multi-word phrases, case-insensitive, offering only the
+terminals the parser accepts in its current state. That is how "bedside table" beats "side
+table", "orange juice" beats "orange", and "orange" is a colour after "wearing a" but a fruit
+after "find an". Built parsers are cached per (grammar, arena).
+
+The same generated grammar, with the terminals spelled out as string alternatives, runs under
+Earley for the benchmark baseline (:func:`earley_parser`).
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterator
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Any
+
+from lark import Lark, Token, Tree
+from lark.exceptions import UnexpectedInput
+from lark.lexer import Lexer
+
+from engine.language import kinds
+from engine.language.arena import Arena
+from engine.language.lexicon import SLOT_KEYS, UNIONS, Lexicon, closed_lists, words
+
+
+@dataclass(frozen=True, slots=True)
+class Slot:
+    """A filled slot: its word class and the canonical phrase (arena spelling)."""
+
+    cls: str
+    value: str
+
+
+class NoPhrase(Exception):
+    """The lexer found no phrase the parser accepts at ``index`` (a word index)."""
+
+    def __init__(self, index: int, expected: set[str], known: tuple[str, ...], state: Any = None) -> None:
+        super().__init__(index)
+        self.index = index
+        self.expected = expected
+        self.known = known  # terminals the word *does* lex as (in the wrong place), if any
+        self.state = state  # the LALR parser state, to test what it truly accepts
+
+
+def _strip_strings_and_comments(text: str) -> str:
+    text = re.sub(r"//[^\n]*", "", text)
+    return re.sub(r'"(?:[^"\\]|\\.)*"i?', " ", text)
+
+
+def _referenced(grammar: str, candidates: set[str]) -> set[str]:
+    body = _strip_strings_and_comments(grammar)
+    used = set(re.findall(r"\b[a-z][a-z0-9_]*\b", body))
+    return candidates & used
+
+
+@dataclass
+class Built:
+    """A ready parser: the Lark object, its lexicon and the generated grammar text."""
+
+    name: str
+    lark: Lark
+    lexicon: Lexicon
+    grammar: str
+    kinds: dict[str, kinds.Renames]
+    terminals_text: dict[str, str] = field(default_factory=dict)
+
+    def parse(self, sentence: str) -> list[dict[str, Any]]:
+        """Clauses of ``sentence``; raises :class:`NoPhrase` or a Lark ``UnexpectedInput``."""
+        return self.lark.parse(sentence)
+
+
+def _generated_rules(lexicon: Lexicon, classes: set[str], unions: set[str]) -> str:
+    lines = ["", "// ---- generated from the arena and grammars/vocabulary.yaml ----"]
+    lines += [f"%declare {t}" for t in sorted(lexicon.signatures)]
+    for klass in sorted(classes):
+        lines.append(f"{klass}: " + " | ".join(lexicon.terminals_of(klass)))
+    for union in sorted(unions):
+        members = UNIONS[union]
+        terms = sorted({t for m in members for t in lexicon.terminals_of(m)})
+        lines.append(f"{union}: " + " | ".join(terms))
+    return "\n".join(lines) + "\n"
+
+
+def _make_lexer(holder: dict[str, Any]) -> type[Lexer]:
+    class PhraseLexer(Lexer):
+        """Longest acceptable phrase first; commas are dropped where the grammar has none."""
+
+        __future_interface__ = 2
+
+        def __init__(self, lexer_conf: Any) -> None:  # noqa: D107 - Lark's constructor protocol
+            pass
+
+        def lex(self, lexer_state: Any, parser_state: Any) -> Iterator[Token]:
+            text = lexer_state.text
+            text = getattr(text, "text", text)
+            ws = words(text)
+            lowered = [w for w, _ in ws]
+            phrases: dict[str, tuple[str, ...]] = holder["phrases"]
+            max_words: int = holder["max_words"]
+            states = parser_state.parse_conf.states
+            i, n = 0, len(ws)
+            while i < n:
+                accepts = states[parser_state.state_stack[-1]]
+                found = None
+                known: tuple[str, ...] = ()
+                for length in range(min(max_words, n - i), 0, -1):
+                    key = lowered[i] if length == 1 else " ".join(lowered[i:i + length])
+                    types = phrases.get(key)
+                    if types:
+                        for t in types:
+                            if t in accepts:
+                                found = (t, key, length)
+                                break
+                        if found:
+                            break
+                        known = known or types
+                if found is None:
+                    if lowered[i] == ",":  # a comma the grammar does not use
+                        i += 1
+                        continue
+                    raise NoPhrase(i, {t for t in accepts if t.isupper()}, known, parser_state)
+                t, key, length = found
+                start = ws[i][1]
+                yield Token(t, key, start_pos=start, line=1, column=start + 1)
+                i += length
+
+    return PhraseLexer
+
+
+def _make_transformer(lexicon: Lexicon, kind_table: dict[str, kinds.Renames], classes: set[str],
+                      unions: set[str]) -> Any:
+    canonical = lexicon.canonical
+    signatures = lexicon.signatures
+    alias_kind = {kinds.snake(k): k for k in kind_table}
+    silent = {c for c in classes if c.startswith("v_") or c == "polite"}  # structure, not meaning
+
+    class ClauseBuilder:
+        """The meaning of a parse: a list of clauses ``{"kind", "args"}``, built while parsing."""
+
+        def __default__(self, data: str, children: list, meta: Any) -> Any:
+            if data[0] == "_":  # inlined helper rule: Lark splices its children into the parent
+                return Tree(data, children)
+            if data in classes:
+                if data in silent:
+                    return None
+                tok = children[0]
+                return Slot(data, canonical[(data, str(tok))])
+            if data in unions:
+                tok = children[0]
+                sig = signatures[tok.type]
+                for member in UNIONS[data]:
+                    if member in sig:
+                        return Slot(member, canonical[(member, str(tok))])
+            kind = alias_kind.get(data)
+            if kind is not None:
+                renames = kind_table[kind]
+                args: dict[str, str] = {}
+                used: dict[str, int] = {}
+                follow: list[dict] = []
+                for child in children:
+                    if type(child) is Slot:
+                        names = renames.get(child.cls)
+                        k = used.get(child.cls, 0)
+                        if names and k < len(names):
+                            key = names[k]
+                            used[child.cls] = k + 1
+                        else:
+                            key = SLOT_KEYS.get(child.cls, child.cls)
+                        args[key] = child.value
+                    elif type(child) is list:
+                        follow = child
+                return [{"kind": kind, "args": args}] + follow
+            if data == "start":
+                for child in children:
+                    if type(child) is list:
+                        return child
+            return None  # verbs, polite words: structure only
+
+    return ClauseBuilder()
+
+
+def grammar_text(name: str) -> str:
+    return resources.files("grammars").joinpath(f"{name}.lark").read_text(encoding="utf-8")
+
+
+def _lexicon_for(name: str, arena: Arena, grammar: str) -> tuple[Lexicon, set[str], set[str], dict[str, str]]:
+    closed = closed_lists().get(name, {})
+    all_classes = dict(arena.word_classes())
+    all_classes.update(closed)
+    used_unions = _referenced(grammar, set(UNIONS))
+    used_classes = _referenced(grammar, set(all_classes))
+    needed = used_classes | {m for u in used_unions for m in UNIONS[u]}
+    classes = {k: v for k, v in all_classes.items() if k in needed}
+    # The grammar's own literals ("the", "to", ",") are keywords of the lexer.
+    literals = sorted(set(re.findall(r'"((?:[^"\\]|\\.)*)"', re.sub(r"//[^\n]*", "", grammar))))
+    keywords = {lit: _keyword_terminal(lit) for lit in literals}
+    lexicon = Lexicon.build(classes, keywords)
+    return lexicon, used_classes & set(classes), used_unions, keywords
+
+
+def _keyword_terminal(literal: str) -> str:
+    if literal == ",":
+        return "COMMA"
+    return "KW_" + re.sub(r"\W", "_", literal.upper())
+
+
+def build(name: str, arena: Arena) -> Built:
+    """The LALR parser of grammar ``name`` (``gpsr`` or ``gpsrcmdgen``) for ``arena``."""
+    grammar = grammar_text(name)
+    lexicon, classes, unions, keywords = _lexicon_for(name, arena, grammar)
+    # The grammar's literals stay anonymous (so Lark keeps them out of the tree); the lexer
+    # learns the terminal name Lark gave each one (THE, TO, COMMA, ...) once the parser exists.
+    full = grammar + _generated_rules(lexicon, classes, unions)
+    holder: dict[str, Any] = {}
+    parser = Lark(full, parser="lalr", lexer=_make_lexer(holder), start="start",
+                  transformer=_make_transformer(lexicon, kinds.GRAMMARS[name], classes, unions))
+    # Map each literal to the terminal name Lark gave it (THE, TO, COMMA, __ANON_0...).
+    literal_terminal = {}
+    for term in parser.terminals:
+        pattern = term.pattern
+        if getattr(pattern, "type", "") == "str":
+            literal_terminal[pattern.value] = term.name
+    phrases = {}
+    for key, types in lexicon.phrases.items():
+        mapped = tuple(literal_terminal.get(key, t) if t.startswith(("KW_", "COMMA")) else t for t in types)
+        phrases[key] = mapped
+    lexicon.phrases = phrases
+    holder["phrases"] = phrases
+    holder["max_words"] = lexicon.max_words
+    lexicon.keyword_terminals = {v: k for k, v in literal_terminal.items()}  # type: ignore[attr-defined]
+    return Built(name, parser, lexicon, full, kinds.GRAMMARS[name])
+
+
+def earley_parser(name: str, arena: Arena) -> tuple[Lark, Any]:
+    """The same grammar with phrases as string terminals, under Earley (the benchmark baseline).
+
+    Returns the Lark parser and the transformer to apply to its tree.
+    """
+    grammar = grammar_text(name)
+    lexicon, classes, unions, _ = _lexicon_for(name, arena, grammar)
+    lines = [grammar, "// ---- generated (Earley baseline) ----"]
+    by_terminal: dict[str, list[str]] = {}
+    for key, types in lexicon.phrases.items():
+        for t in types:
+            if t.startswith("W_"):
+                by_terminal.setdefault(t, []).append(key)
+    for term in sorted(lexicon.signatures):
+        alts = by_terminal.get(term)
+        if alts:
+            lines.append(f"{term}: " + " | ".join(f'"{a}"' for a in sorted(alts, key=len, reverse=True)))
+        else:
+            lines.append(f"%declare {term}")
+    for klass in sorted(classes):
+        lines.append(f"{klass}: " + " | ".join(lexicon.terminals_of(klass)))
+    for union in sorted(unions):
+        terms = sorted({t for m in UNIONS[union] for t in lexicon.terminals_of(m)})
+        lines.append(f"{union}: " + " | ".join(terms))
+    lines.append('%ignore " "')
+    parser = Lark("\n".join(lines) + "\n", parser="earley", lexer="dynamic", start="start")
+    return parser, _make_transformer(lexicon, kinds.GRAMMARS[name], classes, unions)
+
+
+__all__ = ["Built", "NoPhrase", "Slot", "UnexpectedInput", "build", "earley_parser", "grammar_text"]

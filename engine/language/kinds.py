@@ -1,0 +1,118 @@
+"""Clause kinds of both grammar generations and how their slots are named as arguments.
+
+A clause is the meaning of one command form: ``{"kind": "goToLoc", "args": {"room": "kitchen"}}``.
+The grammar's ``-> alias`` is the kind in snake case (``go_to_loc``); the arguments are the slots
+the form filled, in order. A slot is named after its word class (``room``, ``object``,
+``category``, ``gesture``...) unless the kind renames it here, which it must when one form has
+two slots of one class ("from the bed to the desk": ``from`` and ``to``). A class whose entry is a
+list renames its occurrences in order.
+"""
+
+from __future__ import annotations
+
+import re
+
+Renames = dict[str, list[str]]
+
+CURRENT: dict[str, Renames] = {
+    # main commands (people and objects lists of the generator)
+    "goToLoc": {},
+    "takeObjFromPlcmt": {"plcmt": ["from"]},
+    "findPrsInRoom": {},
+    "findObjInRoom": {},
+    "meetPrsAtBeac": {},
+    "countObjOnPlcmt": {"plcmt": ["on"]},
+    "countPrsInRoom": {},
+    "countClothPrsInRoom": {},
+    "tellPrsInfoInLoc": {},
+    "tellPrsInfoAtLocToPrsAtLoc": {"loc": ["location", "to"]},
+    "tellObjPropOnPlcmt": {"plcmt": ["on"]},
+    "tellCatPropOnPlcmt": {"plcmt": ["on"]},
+    "talkInfoToGestPrsInRoom": {},
+    "answerToGestPrsInRoom": {},
+    "followNameFromBeacToRoom": {"loc": ["from"], "room": ["to"]},
+    "followPrsAtLoc": {},
+    "guideNameFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
+    "guidePrsFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
+    "guideClothPrsFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
+    "bringMeObjFromPlcmt": {"plcmt": ["from"]},
+    "greetClothDscInRm": {},
+    "greetNameInRm": {},
+    "meetNameAtLocThenFindInRm": {},
+    # follow-ups
+    "findObj": {},
+    "findPrs": {},
+    "meetName": {},
+    "takeObj": {},
+    "placeObjOnPlcmt": {"plcmt": ["on"]},
+    "deliverObjToMe": {},
+    "deliverObjToPrsInRoom": {},
+    "deliverObjToNameAtBeac": {},
+    "talkInfo": {},
+    "answerQuestion": {},
+    "followPrs": {},
+    "followPrsToRoom": {"loc": ["to"], "room": ["to"]},
+    "guidePrsToBeacon": {"loc": ["to"], "room": ["to"]},
+}
+
+FOLLOW_UPS = frozenset({
+    "findObj", "findPrs", "meetName", "takeObj", "placeObjOnPlcmt", "deliverObjToMe",
+    "deliverObjToPrsInRoom", "deliverObjToNameAtBeac", "talkInfo", "answerQuestion", "followPrs",
+    "followPrsToRoom", "guidePrsToBeacon",
+})
+
+_TO = {"loc": ["to"], "room": ["to"]}
+GPSRCMDGEN: dict[str, Renames] = {
+    "talkToGestPrsInRoom": {},
+    "findPrsInRoomAndTalk": {},
+    "goRoomFindPrsAndTalk": {},
+    "tellPrsInfoAtBeac": {},
+    "tellPrsInfoInRoom": {},
+    "countPrsInRoom": {},
+    "countGenderInRoom": {},
+    "findObjInRoom": {},
+    "findObjCatInRoom": {},
+    "findCatInRoom": {},
+    "findThreeCatInRoom": {},
+    "countObjOnPlcmt": {"plcmt": ["on"]},
+    "countCatOnPlcmt": {"plcmt": ["on"]},
+    "tellPropObjOnPlcmt": {"plcmt": ["on"]},
+    "tellPropCatOnPlcmt": {"plcmt": ["on"]},
+    "tellThreePropObjOnPlcmt": {"plcmt": ["on"]},
+    "takeObjAndPlace": {"plcmt": ["on"]},
+    "takeObjFromPlcmtAndPlace": {"plcmt": ["from", "on"]},
+    "placeObjOnPlcmt": {"plcmt": ["on"]},
+    "bringMeObj": {},
+    "bringMeObjFromPlcmt": {"plcmt": ["from"]},
+    "takeObjFromPlcmtAndDeliver": {"plcmt": ["from"], "loc": ["at"]},
+    "deliverObjToSomeone": {"loc": ["at"]},
+    "goPlcmtFindObjAndDeliver": {"loc": ["location", "at"]},
+    "goPlcmtFindObjAndPlace": {"plcmt": ["on"]},
+    "takeObjFromRoomToPlcmt": {"room": ["from"], "plcmt": ["to"]},
+    "followNameFromBeacToRoom": {"loc": ["from"], "room": ["to"]},
+    "meetNameAtBeacAndFollow": {},
+    "goBeacMeetNameAndFollow": {},
+    "guideNameFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
+    "meetNameAtBeacAndGuide": {"loc": ["location", "to"], "room": ["to"]},
+    "goBeacMeetNameAndGuide": {"loc": ["location", "to"], "room": ["to"]},
+    "guideNameToBeacYouFindAt": {"loc": ["to", "location"], "room": ["to"]},
+    "followNameIncomplete": {},
+    "guideNameToBeacIncomplete": _TO,
+    "meetNameGuideIncomplete": _TO,
+    "bringMeObjCatIncomplete": {},
+    "deliverObjCatToSomeoneIncomplete": {},
+    "meetNameAtBeacGuideToTaxi": {},
+}
+
+GRAMMARS: dict[str, dict[str, Renames]] = {"gpsr": CURRENT, "gpsrcmdgen": GPSRCMDGEN}
+"""Grammar file name -> its clause kinds. Tried in this order: the current generation first."""
+
+
+def camel(alias: str) -> str:
+    """``go_to_loc`` -> ``goToLoc``: the grammar alias spelled as the generator's kind."""
+    head, *rest = alias.split("_")
+    return head + "".join(p[:1].upper() + p[1:] for p in rest)
+
+
+def snake(kind: str) -> str:
+    return re.sub(r"(?<!^)([A-Z])", r"_\1", kind).lower()

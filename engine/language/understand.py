@@ -1,0 +1,236 @@
+"""The front end of the command language: sentence in, clauses and tasks (or a located error) out.
+
+Order of attempts: the current generator's grammar (``gpsr.lark``), then the 2016-2019 grammar
+(``gpsrcmdgen.lark``), then the paraphrase fallback (:mod:`engine.language.fallback`), whose
+result says ``"method": "fallback"`` and carries a confidence. When all fail, the error is the
+grammar failure that got furthest into the sentence: the character offset and word where it
+went wrong, what the grammar expected there, and for a near-miss word the arena's closest names.
+"""
+
+from __future__ import annotations
+
+import difflib
+import os
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from lark import Token
+from lark.exceptions import UnexpectedInput, UnexpectedToken
+
+from engine.errors import HomebotError
+from engine.language import fallback, kinds
+from engine.language.arena import Arena, default_arena_path, load_arena
+from engine.language.build import Built, NoPhrase, build
+from engine.language.expand import expand, to_tasks
+from engine.language.lexicon import CLASS_WORDS, words
+from engine.tasks import Task
+
+
+@dataclass
+class Understanding:
+    """The result of one sentence, as ``homebot parse --jsonl`` prints it (:meth:`as_json`)."""
+
+    sentence: str
+    ok: bool
+    method: str | None = None  # "grammar" | "fallback"
+    grammar: str | None = None  # "gpsr" | "gpsrcmdgen"
+    clauses: list[dict] = field(default_factory=list)
+    steps: list[dict] = field(default_factory=list)
+    confidence: float | None = None
+    error: str | None = None
+    position: dict | None = None  # {"char", "word", "index"}
+    expected: list[str] = field(default_factory=list)
+    near: list[str] = field(default_factory=list)
+    hint: str | None = None
+    recognised: list[dict] = field(default_factory=list)
+
+    def tasks(self) -> list[Task]:
+        return to_tasks(self.steps, origin=self.sentence)
+
+    def as_json(self) -> dict[str, Any]:
+        if self.ok:
+            out: dict[str, Any] = {"sentence": self.sentence, "ok": True, "method": self.method}
+            if self.grammar:
+                out["grammar"] = self.grammar
+            if self.confidence is not None:
+                out["confidence"] = self.confidence
+            out["clauses"] = self.clauses
+            out["tasks"] = self.steps
+            return out
+        out = {"sentence": self.sentence, "ok": False, "error": self.error, "position": self.position,
+               "expected": self.expected, "hint": self.hint}
+        if self.near:
+            out["near"] = self.near
+        if self.recognised:
+            out["recognised"] = self.recognised
+        return out
+
+
+class CommandNotUnderstood(HomebotError):
+    """Raised by :meth:`FrontEnd.tasks_for` for a sentence that neither grammar nor fallback took."""
+
+    reference = "command-not-understood"
+
+
+def _truly_accepted(state: Any, candidates: set[str]) -> set[str]:
+    """The terminals the parser would really shift next (LALR's merged lookaheads over-report)."""
+    if state is None or not hasattr(state, "copy"):
+        return candidates
+    ok = set()
+    for term in candidates:
+        trial = state.copy(deepcopy_values=False)
+        try:
+            trial.feed_token(Token(term, ""), is_end=term == "$END")
+        except UnexpectedInput:
+            continue
+        except Exception:  # noqa: BLE001 - a clause callback on a half-built parse: it was accepted
+            pass
+        ok.add(term)
+    return ok
+
+
+@dataclass
+class _Failure:
+    index: int
+    expected: set[str]
+    known: tuple[str, ...]
+    built: Built
+
+
+class FrontEnd:
+    """Parsers of both generations for one arena, built once (see :func:`front_end`)."""
+
+    def __init__(self, arena: Arena, use_fallback: bool = True) -> None:
+        self.arena = arena
+        self.parsers = [build(name, arena) for name in kinds.GRAMMARS]
+        self.use_fallback = use_fallback
+
+    # -- the hot path ---------------------------------------------------------------------------
+    def understand(self, sentence: str) -> Understanding:
+        failures: list[_Failure] = []
+        for built in self.parsers:
+            try:
+                clauses = built.parse(sentence)
+            except NoPhrase as exc:
+                failures.append(_Failure(exc.index, _truly_accepted(exc.state, exc.expected), exc.known, built))
+                continue
+            except UnexpectedInput as exc:
+                failures.append(self._from_lark(sentence, exc, built))
+                continue
+            steps = expand(clauses, self.arena, built.name)
+            return Understanding(sentence, True, "grammar", built.name, clauses, steps)
+        if self.use_fallback:
+            result = fallback.understand(sentence, self.arena, self.parsers[0].lexicon)
+            if result.ok:
+                result.steps = expand(result.clauses, self.arena)
+                return result
+            return self._error(sentence, failures, result)
+        return self._error(sentence, failures, None)
+
+    def tasks_for(self, sentence: str) -> list[Task]:
+        """Tasks of ``sentence`` or :class:`CommandNotUnderstood` with position and hint."""
+        u = self.understand(sentence)
+        if not u.ok:
+            raise CommandNotUnderstood(u.error or "not understood", hint=u.hint)
+        return u.tasks()
+
+    # -- errors ---------------------------------------------------------------------------------
+    @staticmethod
+    def _from_lark(sentence: str, exc: UnexpectedInput, built: Built) -> _Failure:
+        ws = words(sentence)
+        expected = _truly_accepted(getattr(exc, "state", None), set(getattr(exc, "expected", set()) or set()))
+        index = len(ws)
+        if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
+            pos = exc.token.start_pos or 0
+            index = next((i for i, (_, s) in enumerate(ws) if s >= pos), len(ws))
+        return _Failure(index, expected, (), built)
+
+    def _describe_expected(self, f: _Failure) -> list[str]:
+        lex = f.built.lexicon
+        out: list[str] = []
+        verbs: dict[str, None] = {}
+        classes = {c for t in f.expected if t in lex.signatures for c in lex.signatures[t]}
+        for klass in sorted(classes):
+            terms = lex.terminals_of(klass)
+            phrases = lex.class_phrases.get(klass)
+            if terms and all(t in f.expected for t in terms) and phrases:
+                if klass.startswith("v_"):
+                    verbs.update(dict.fromkeys(phrases))
+                else:
+                    out.append(CLASS_WORDS.get(klass, klass))
+        if verbs:
+            out.insert(0, "a verb (" + "/".join(sorted(verbs)) + ")")
+        keywords = getattr(lex, "keyword_terminals", {})
+        out.extend(repr(keywords[t]) for t in sorted(f.expected) if t in keywords)
+        if "$END" in f.expected:
+            out.append("the end of the command")
+        return out
+
+    def _near(self, ws: list[str], i: int, f: _Failure) -> list[str]:
+        lex = f.built.lexicon
+        candidates: list[str] = []
+        classes = {c for t in f.expected if t in lex.signatures for c in lex.signatures[t]}
+        for klass in classes:
+            candidates.extend(lex.class_phrases.get(klass, []))
+        if not candidates:
+            candidates = self.arena.all_names()
+        by_len: dict[int, dict[str, str]] = {}
+        for c in candidates:
+            by_len.setdefault(len(c.split()), {})[c.lower()] = c
+        scored: list[tuple[float, str]] = []
+        for length, table in by_len.items():
+            probe = " ".join(ws[i:i + length])
+            for m in difflib.get_close_matches(probe, list(table), n=3, cutoff=0.7):
+                scored.append((difflib.SequenceMatcher(None, probe, m).ratio(), table[m]))
+        scored.sort(key=lambda x: -x[0])
+        return list(dict.fromkeys(name for _, name in scored))[:3]
+
+    def _error(self, sentence: str, failures: list[_Failure], fb: Understanding | None) -> Understanding:
+        ws = words(sentence)
+        lowered = [w for w, _ in ws]
+        if not ws:
+            return Understanding(sentence, False, error="empty command", position={"char": 0, "word": "", "index": 0},
+                                 hint="say a command such as 'go to the kitchen then find a cup and bring it to me'")
+        f = max(failures, key=lambda x: x.index)
+        expected = self._describe_expected(f)
+        if f.index >= len(ws):
+            pos = {"char": len(sentence.rstrip(" .!?")), "word": "", "index": len(ws)}
+            error = f"the command ends too early after {lowered[-1]!r}"
+            near: list[str] = []
+        else:
+            word = lowered[f.index]
+            pos = {"char": ws[f.index][1], "word": word, "index": f.index}
+            near = self._near(lowered, f.index, f)
+            if f.known:
+                what = " or ".join(f.built.lexicon.describe(t) for t in f.known if t.startswith("W_")) or f"{word!r}"
+                error = f"{word!r} ({what}) does not fit at character {pos['char']}"
+            else:
+                error = f"unexpected word {word!r} at character {pos['char']}"
+        hint_parts = []
+        if near:
+            hint_parts.append("did you mean " + " or ".join(repr(n) for n in near) + "?")
+        if expected:
+            hint_parts.append("expected " + ", ".join(expected[:6]) + (" ..." if len(expected) > 6 else ""))
+        result = Understanding(sentence, False, error=error, position=pos, expected=expected, near=near,
+                               hint="; ".join(hint_parts) or None)
+        if fb is not None and fb.recognised:
+            result.recognised = fb.recognised
+        if fb is not None and fb.recognised and not near:
+            heard = ", ".join(f"{r['text']} ({r['as']})" for r in fb.recognised)
+            result.hint = (result.hint + "; " if result.hint else "") + f"recognised: {heard}"
+        return result
+
+
+_CACHE: dict[tuple[str, float], FrontEnd] = {}
+
+
+def front_end(arena: str | Path | None = None) -> FrontEnd:
+    """The cached front end of an arena file (the default simulated world's when None)."""
+    path = Path(arena) if arena is not None else default_arena_path()
+    key = (str(path.resolve()), os.path.getmtime(path) if path.exists() else 0.0)
+    fe = _CACHE.get(key)
+    if fe is None:
+        fe = FrontEnd(load_arena(path, world=None if arena is not None else True))
+        _CACHE[key] = fe
+    return fe

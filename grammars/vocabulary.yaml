@@ -1,0 +1,98 @@
+# Closed word lists of the GPSR command language, one section per grammar file.
+#
+# These are the words the command generators hard-code (gpsr-language.md §1.3 and §2); the arena
+# vocabulary (names, rooms, locations, objects, categories) comes from an arena file instead.
+# Each key is a word class that the grammar of the same name refers to as a rule (`v_take`,
+# `color`, ...); a phrase may be in several classes ("take" is v_take and v_guide; "tell" is
+# v_talk and v_tell): the parser tells them apart by what the grammar accepts at that point.
+# Phrases match case-insensitively and the longest phrase wins ("tell me how many" beats "tell").
+
+gpsr:            # RoboCupAtHome/CommandGenerator, 2024-2026
+  v_take: [take, get, grasp, fetch]
+  v_place: [put, place]
+  v_deliver: [bring, give, deliver]
+  v_bring: [bring, give]
+  v_go: [go, navigate]
+  v_find: [find, locate, look for]
+  v_talk: [tell, say]
+  v_answer: [answer]
+  v_meet: [meet]
+  v_tell: [tell]
+  v_greet: [greet, salute, say hello to, introduce yourself to]
+  v_count: [tell me how many]
+  v_follow: [follow]
+  v_guide: [guide, escort, take, lead]
+  gest_pers: [waving person, person raising their left arm, person raising their right arm,
+              person pointing to the left, person pointing to the right]
+  pose_pers: [sitting person, standing person, lying person]
+  gest_pers_plur: [waving persons, persons raising their left arm, persons raising their right arm,
+                   persons pointing to the left, persons pointing to the right]
+  pose_pers_plur: [sitting persons, standing persons, lying persons]
+  pers_info: [name, pose, gesture]
+  comparative: [biggest, largest, smallest, heaviest, lightest, thinnest]
+  talk: [something about yourself, the time, what day is today, what day is tomorrow,
+         your teams name, your teams country, your teams affiliation, the day of the week,
+         the day of the month]
+  question: [question, quiz]
+  color: [blue, yellow, black, white, red, orange, gray]
+  clothe: [t shirt, shirt, blouse, sweater, coat, jacket]
+  clothes_plur: [t shirts, shirts, blouses, sweaters, coats, jackets]
+  polite: [please, could you, could you please, robot please, can you, can you please]
+
+gpsrcmdgen:      # kyordhel/GPSRCmdGen, 2016-2019 (the 2018 Montreal competition of the paper)
+  polite: [please, could you, robot please, could you please]
+  v_go: [go, navigate, move, head]
+  v_find: [find, locate, look for, search for, spot, pinpoint]
+  v_take: [take, get, grasp, pick up]
+  v_bring: [bring, give]
+  v_deliver: [bring, give, deliver, carry]
+  v_place: [put, place, leave, set]
+  v_talk: [tell, say]
+  v_answer: [answer]
+  v_follow: [follow, go after, come behind]
+  v_guide: [guide, escort, take, lead, accompany]
+  v_meet: [meet, contact, face, find, greet]
+  v_tell: [tell]
+  v_count: [tell me how many]
+  talk: [something about yourself, the time, what day is today, what day is tomorrow,
+         your team name, your teams name, your team country, your teams country,
+         your team affiliation, your teams affiliation, the day of the week, the day of the month,
+         a joke, what time is it, the name of your team, the date]
+  question: [question, quiz]
+  gender: [man, woman, boy, girl, male person, female person]
+  gender_plur: [men, women, boys, girls]
+  pose: [sitting, standing, lying down, lying]
+  gesture: [waving, raising their left arm, raising their right arm, pointing to the left,
+            pointing to the right, raising their arm, pointing left, pointing right, rising left arm,
+            rising right arm]
+  pers_info: [name, gender, pose]
+  comparative: [biggest, largest, smallest, heaviest, lightest, thinnest]
+  three: [three]
+  pron_obj: [it]
+  pron_pers: [him, her, them]
+
+fallback:        # paraphrases the grammars do not cover (2026 LLM rephrasing, free wording)
+  # verb -> action frame; the frames are filled with current-generation clause kinds
+  verbs:
+    go: [go, navigate, head, move, walk, drive, come, proceed, make your way, travel]
+    find: [find, locate, look for, search for, search, spot, look, detect, check for]
+    take: [take, get, grasp, fetch, grab, pick up, pick, collect, retrieve, pull out]
+    deliver: [bring, give, deliver, hand, hand over, carry, return, pass]
+    place: [put, place, set, leave, drop, store, put down, set down, lay]
+    follow: [follow, go after, come behind, accompany]
+    guide: [guide, escort, lead, show the way, walk]
+    meet: [meet, greet, salute, say hello to, introduce yourself to, contact]
+    count: [count, how many]
+    tell: [tell, say, report, let me know, inform]
+    answer: [answer, respond to, reply to]
+  filler: [could you, could you please, can you, can you please, would you, would you please, will you,
+           please, kindly, robot, hey, hi, ok, okay, i want you to, i need you to, i would like you to,
+           go ahead and, for me, over, back, quickly, now, just, also, first, there, right away,
+           thanks, thank you, afterwards please, some]
+  separators: [",", and, then, and then, after that, afterwards, next, finally, once there, when you are there]
+  structural: [the, a, an, to, from, "on", in, at, of, into, onto, inside, with, my, your, its, that, this,
+               is, which, what, where, who, you, up, down, out, one, near, by, located, sitting, standing,
+               person, someone, somebody, people]
+  operator: [me, us, back to me]
+  pronoun_object: [it, that, this one, the object]
+  pronoun_person: [them, him, her, that person]
