@@ -51,7 +51,22 @@ def _available() -> dict[str, tuple[str, str]]:
 
 
 def _load(module_path: str) -> ModuleType:
-    return importlib.import_module(module_path)
+    try:
+        return importlib.import_module(module_path)
+    except ImportError as exc:
+        raise HomebotError(
+            f"the command module {module_path} could not be loaded: {exc}",
+            hint="reinstall homebot with `pip install -e .`, or install the missing package",
+            reference="command-unavailable",
+        ) from exc
+
+
+def _summary(module_path: str) -> str:
+    """A plug-in's one-line summary for the top-level ``--help``; a broken plug-in says so."""
+    try:
+        return getattr(importlib.import_module(module_path), "SUMMARY", "")
+    except ImportError as exc:
+        return f"(unavailable: {exc})"
 
 
 def build_parser(table: dict[str, tuple[str, str]], only: str | None = None) -> argparse.ArgumentParser:
@@ -67,7 +82,7 @@ def build_parser(table: dict[str, tuple[str, str]], only: str | None = None) -> 
     parser.add_argument("--debug", action="store_true", help="show the Python traceback of an internal error")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND")
     for name, (module_path, summary) in table.items():
-        if only is not None and name != only:
+        if (only is not None and name != only) or summary.startswith("(unavailable"):
             # Registered for --help and did-you-mean, without importing the module.
             sub.add_parser(name, help=summary or None, add_help=False)
             continue
@@ -101,7 +116,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         # Plug-in summaries need their module; import them all only for the top-level --help.
         only = word if word is not None else None
         if only is None:
-            table = {n: (m, s or getattr(_load(m), "SUMMARY", "")) for n, (m, s) in table.items()}
+            table = {n: (m, s or _summary(m)) for n, (m, s) in table.items()}
         parser = build_parser(table, only=only)
         args = parser.parse_args(argv)
         if getattr(args, "_run", None) is None:
