@@ -1,10 +1,65 @@
-"""Placeholder replaced below."""
+"""Forward and analytic inverse kinematics of the HSR and MSR-1 arms (paper section 4.2).
+
+Both arms are treated, as in the paper, as 6-DOF chains that start with the base yaw theta1:
+
+* HSR, eq. (1) generalised to the real offsets of ``hsrb_description``::
+
+    T = Rz(t1) Ttr(sx, sy, h + l1) Ry(t2) Ttr(ax, 0, d_ARM) Rz(t3) Ry(t4) Rz(t5) P
+
+  with the shoulder offset (sx, sy) = (0.141, 0.078), the lift origin h = 0.340, the arm-roll
+  offset ax = 0.005, d_ARM = 0.345 and the palm P = Ttr(0.012, 0, 0.1405) Rz(pi). With every
+  offset zero (and P = Ttr(0, 0, d_WRIST)) this is exactly eq. (1).
+* MSR-1, eq. (2)::
+
+    T = Rz(t1) Ttr(0, 0, h) Ry(t2) Ttr(0, 0, d_LARM) Ry(t3) Ttr(0, 0, d_UARM) Rz(t4) Ry(t5) Rz(t6) P
+
+Every number is read from the robot's parameter file (the joint origins), never typed here.
+
+Conventions. ``q`` holds URDF joint positions in the paper's order: HSR (``odom_t``,
+``arm_lift_joint``, ``arm_flex_joint``, ``arm_roll_joint``, ``wrist_flex_joint``,
+``wrist_roll_joint``); MSR-1 (``odom_t`` + its five arm joints). The paper's angles are
+theta = sign * q where sign is the joint axis' sign (the HSR's flex joints turn about -y, so
+theta2 = -q[2], theta4 = -q[4]). Poses are 4x4 matrices of ``ee_link`` in the base frame
+*before* the base yaw turns, i.e. ``base_footprint`` at q[0] = 0 (the parent frame of the
+``odom_t`` joint): a pose given in the current ``base_footprint`` is solved with q[0] the turn
+the base must make. The base yaw is continuous: ``limits`` reports it as [-pi, pi) for sampling,
+but IK returns it wrapped to within pi of the seed, never filtered.
+
+IK returns every branch (HSR: the two solutions of the lateral shoulder offset, eq. (5)/(6)'s
+two (l1, theta2), two wrist flips; MSR-1: front/back yaw, elbow up/down, two wrist flips) that
+lies within the joint limits, ordered by distance to the seed. At the wrist singularity
+(theta4 = 0, the two rolls aligned) only theta3 + theta5 is determined; the first roll is kept
+at the seed's value (clipped into a feasible range) so motion stays continuous. An unreachable
+target returns ``[]`` (batch: ``ok`` False and zeros), never NaN, never an exception.
+"""
+
 from __future__ import annotations
+
 import math
+from typing import TYPE_CHECKING, Sequence
+
 import numpy as np
 
+from engine.errors import HomebotError
 
-def xyz_rpy_matrix(xyz, rpy) -> np.ndarray:
+if TYPE_CHECKING:
+    from robots.description import RobotDescription
+
+TWO_PI = 2.0 * math.pi
+PI = math.pi
+LIMIT_EPS = 1e-9
+"""Joint values this far outside a limit (rounding) are clamped onto it, not rejected."""
+SINGULAR_EPS = 1e-10
+"""sin(theta4) below this is the wrist singularity (error of ignoring it <= this, per radian)."""
+DEDUPE_EPS = 1e-9
+
+
+# ---------------------------------------------------------------------------------------------
+# Elementary transforms
+# ---------------------------------------------------------------------------------------------
+
+
+def xyz_rpy_matrix(xyz: Sequence[float], rpy: Sequence[float]) -> np.ndarray:
     """The 4x4 transform of a URDF origin: translation ``xyz``, then fixed-axis roll-pitch-yaw
     (R = Rz(yaw) Ry(pitch) Rx(roll), the URDF convention)."""
     r, p, y = rpy
@@ -17,3 +72,542 @@ def xyz_rpy_matrix(xyz, rpy) -> np.ndarray:
     ]
     T[:3, 3] = xyz
     return T
+
+
+def _rz(a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, -s, z], -1), np.stack([s, c, z], -1), np.stack([z, z, o], -1)], -2)
+
+
+def _ry(a: np.ndarray) -> np.ndarray:
+    c, s = np.cos(a), np.sin(a)
+    o, z = np.ones_like(a), np.zeros_like(a)
+    return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
+
+
+def pose_error(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(position error m, rotation error as the Frobenius norm of R_A - R_B), batched or not."""
+    A, B = np.asarray(A), np.asarray(B)
+    dp = np.linalg.norm(A[..., :3, 3] - B[..., :3, 3], axis=-1)
+    dr = np.linalg.norm(A[..., :3, :3] - B[..., :3, :3], axis=(-2, -1))
+    return dp, dr
+
+
+# ---------------------------------------------------------------------------------------------
+# Shared machinery
+# ---------------------------------------------------------------------------------------------
+
+
+def _wrap_near(theta: float, seed: float, lo: float, hi: float) -> float | None:
+    """The representative of ``theta`` (mod 2 pi) within [lo, hi] nearest ``seed``, or None."""
+    t = theta + TWO_PI * round((seed - theta) / TWO_PI)
+    if t > hi + LIMIT_EPS:
+        t -= TWO_PI
+    elif t < lo - LIMIT_EPS:
+        t += TWO_PI
+    if t < lo - LIMIT_EPS or t > hi + LIMIT_EPS:
+        return None
+    return lo if t < lo else hi if t > hi else t
+
+
+def _wrap_near_np(theta: np.ndarray, seed: np.ndarray, lo: float, hi: float) -> tuple[np.ndarray, np.ndarray]:
+    """Vectorised :func:`_wrap_near`: (wrapped angles, within-limits mask)."""
+    t = theta + TWO_PI * np.round((seed - theta) / TWO_PI)
+    t = np.where(t > hi + LIMIT_EPS, t - TWO_PI, t)
+    t = np.where(t < lo - LIMIT_EPS, t + TWO_PI, t)
+    ok = (t >= lo - LIMIT_EPS) & (t <= hi + LIMIT_EPS)
+    return np.clip(t, lo, hi), ok
+
+
+class ArmKinematics:
+    """FK and analytic IK of one arm chain; see the module docstring for the conventions.
+
+    Subclasses give the chain's position sub-problem (``_arm_branches``) and its fixed parts.
+    Attributes are read-only views of the description's joints.
+    """
+
+    def __init__(self, desc: "RobotDescription", arm_axes: Sequence[str]) -> None:
+        yaw = desc.planar_joint_names[2]
+        self.robot = desc.name
+        self.joint_names: tuple[str, ...] = (yaw, *desc.arm_joint_names)
+        self.ee_link = desc.ee_link
+        joints = [desc.joints[n] for n in self.joint_names]
+        signs = []
+        for j, axis in zip(joints, ("z", *arm_axes)):
+            k = "xyz".index(axis)
+            a = j.axis
+            if abs(abs(a[k]) - 1.0) > 1e-12:
+                raise HomebotError(
+                    f"{desc.source}: joint {j.name!r} must turn about ±{axis} for the {type(self).__name__} chain",
+                    hint=f"its axis is {list(a)}",
+                )
+            signs.append(1.0 if a[k] > 0 else -1.0)
+        self.signs = np.array(signs)
+        lo = np.array([-math.pi if j.lower is None else j.lower for j in joints])
+        hi = np.array([math.pi if j.upper is None else j.upper for j in joints])
+        self._lower, self._upper = lo, hi
+        self.prismatic = np.array([j.type == "prismatic" for j in joints])
+        self._prismatic = self.prismatic.tolist()
+        # limits in the paper's convention theta = sign * q
+        tlo = np.where(self.signs > 0, lo, -hi)
+        thi = np.where(self.signs > 0, hi, -lo)
+        tlo[0], thi[0] = -math.inf, math.inf  # base yaw: continuous
+        self._tlo, self._thi = tlo.tolist(), thi.tolist()
+        self._set_palm(desc.joint_origin(desc.data.arm.palm_joint))
+        neutral = desc.named_poses["neutral"]
+        self.default_seed = np.array([0.0] + [neutral.get(n, 0.0) for n in self.joint_names[1:]])
+        self._signs = self.signs.tolist()
+        self._default_sth = (self.default_seed * self.signs).tolist()
+        for i, n in enumerate(self.joint_names[1:], 1):
+            if not self.prismatic[i] and desc.joints[n].type == "continuous":
+                self._tlo[i], self._thi[i] = -math.inf, math.inf
+
+    def _set_palm(self, palm: np.ndarray) -> None:
+        """The fixed palm transform P (wrist centre to ``ee_link``)."""
+        self.palm = palm
+        self._Rp_T = palm[:3, :3].T.copy()
+        self._tp = palm[:3, 3].copy()
+        self._Rp_T_list = self._Rp_T.tolist()
+        self._tp_list = self._tp.tolist()
+
+    # -- public interface -------------------------------------------------------------------
+    @property
+    def n(self) -> int:
+        return len(self.joint_names)
+
+    @property
+    def limits(self) -> tuple[np.ndarray, np.ndarray]:
+        """(lower, upper) of q; the base yaw is reported as [-pi, pi] (it is continuous)."""
+        return self._lower.copy(), self._upper.copy()
+
+    def within_limits(self, q: np.ndarray) -> np.ndarray:
+        q = np.asarray(q, dtype=float)
+        inside = (q >= self._lower - LIMIT_EPS) & (q <= self._upper + LIMIT_EPS)
+        inside[..., 0] = True
+        return inside.all(axis=-1)
+
+    def fk(self, q: Sequence[float]) -> np.ndarray:
+        """The 4x4 pose of ``ee_link`` for joint positions ``q``."""
+        return self.fk_batch(np.asarray(q, dtype=float)[None, :])[0]
+
+    def fk_batch(self, Q: np.ndarray) -> np.ndarray:
+        """Poses (N, 4, 4) for configurations (N, n)."""
+        Q = np.asarray(Q, dtype=float)
+        th = Q * self.signs
+        R_arm, p_wrist = self._arm_fk(th)
+        Rw = R_arm @ _rz(th[:, -3]) @ _ry(th[:, -2]) @ _rz(th[:, -1])
+        T = np.zeros((len(Q), 4, 4))
+        T[:, :3, :3] = Rw @ self.palm[:3, :3]
+        T[:, :3, 3] = p_wrist + Rw @ self.palm[:3, 3]
+        T[:, 3, 3] = 1.0
+        return T
+
+    def ik(self, T: np.ndarray, seed: Sequence[float] | None = None) -> list[np.ndarray]:
+        """Every solution q within limits reaching the 4x4 pose ``T``, nearest ``seed`` first."""
+        try:
+            (r11, r12, r13, px), (r21, r22, r23, py), (r31, r32, r33, pz), _ = (
+                T.tolist() if isinstance(T, np.ndarray) else [list(map(float, row)) for row in T]
+            )
+        except (TypeError, ValueError):
+            return []
+        if not all(map(math.isfinite, (r11, r12, r13, px, r21, r22, r23, py, r31, r32, r33, pz))):
+            return []
+        if seed is None:
+            sth = self._default_sth
+        else:
+            sth = [float(a) * b for a, b in zip(seed, self._signs)]
+        # wrist frame: W = T P^-1  (eq. (3) generalised to the palm offset and flip)
+        (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = self._Rp_T_list
+        w11 = r11 * a11 + r12 * a21 + r13 * a31
+        w12 = r11 * a12 + r12 * a22 + r13 * a32
+        w13 = r11 * a13 + r12 * a23 + r13 * a33
+        w21 = r21 * a11 + r22 * a21 + r23 * a31
+        w22 = r21 * a12 + r22 * a22 + r23 * a32
+        w23 = r21 * a13 + r22 * a23 + r23 * a33
+        w31 = r31 * a11 + r32 * a21 + r33 * a31
+        w32 = r31 * a12 + r32 * a22 + r33 * a32
+        w33 = r31 * a13 + r32 * a23 + r33 * a33
+        tx, ty, tz = self._tp_list
+        X = px - (w11 * tx + w12 * ty + w13 * tz)
+        Y = py - (w21 * tx + w22 * ty + w23 * tz)
+        Z = pz - (w31 * tx + w32 * ty + w33 * tz)
+        tlo, thi = self._tlo, self._thi
+        lo3, hi3, lo4, hi4, lo5, hi5 = tlo[3], thi[3], tlo[4], thi[4], tlo[5], thi[5]
+        s0, s1_, s2_, s3, s4, s5 = sth
+        found: list[tuple[float, list[float]]] = []
+        atan2, cos, sin = math.atan2, math.cos, math.sin
+        for t1, x1, x2, pitch in self._arm_branches(X, Y, Z, sth):
+            # M = Ry(-pitch) Rz(-t1) W : the wrist's roll-pitch-roll, eq. (7)/(10)
+            c1, s1 = cos(t1), sin(t1)
+            b11 = c1 * w11 + s1 * w21
+            b13 = c1 * w13 + s1 * w23
+            m21 = -s1 * w11 + c1 * w21
+            m23 = -s1 * w13 + c1 * w23
+            cp, sp = cos(pitch), sin(pitch)
+            m11 = cp * b11 - sp * w31
+            m13 = cp * b13 - sp * w33
+            m31 = sp * b11 + cp * w31
+            m33 = sp * b13 + cp * w33
+            sb = math.hypot(m13, m23)
+            if sb > SINGULAR_EPS:
+                b12 = c1 * w12 + s1 * w22
+                m32 = sp * b12 + cp * w32
+                b = atan2(sb, m33)  # = arccos(R33), better conditioned near 0 and pi
+                wrists = ((atan2(m23, m13), b, atan2(m32, -m31)), (atan2(-m23, -m13), -b, atan2(-m32, m31)))
+            else:
+                wrists = self._singular_wrist(m11, m21, m33, sb, s3, s5)
+            t1 = t1 + TWO_PI * round((s0 - t1) / TWO_PI)
+            for wa, wb, wc in wrists:
+                # fast path: already the representative nearest the seed and within limits
+                if not (-PI <= wa - s3 <= PI and lo3 <= wa <= hi3):
+                    wa = _wrap_near(wa, s3, lo3, hi3)
+                    if wa is None:
+                        continue
+                if not (-PI <= wb - s4 <= PI and lo4 <= wb <= hi4):
+                    wb = _wrap_near(wb, s4, lo4, hi4)
+                    if wb is None:
+                        continue
+                if not (-PI <= wc - s5 <= PI and lo5 <= wc <= hi5):
+                    wc = _wrap_near(wc, s5, lo5, hi5)
+                    if wc is None:
+                        continue
+                d = (t1 - s0) ** 2 + (x1 - s1_) ** 2 + (x2 - s2_) ** 2 + (wa - s3) ** 2 + (wb - s4) ** 2 + (wc - s5) ** 2
+                found.append((d, [t1, x1, x2, wa, wb, wc]))
+        if not found:
+            return []
+        found.sort(key=lambda e: e[0])
+        g = self._signs
+        return [np.array([th[0] * g[0], th[1] * g[1], th[2] * g[2], th[3] * g[3], th[4] * g[4], th[5] * g[5]])
+                for _, th in found]
+
+    def ik_batch(self, Ts: np.ndarray, seeds: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
+        """Solve N poses (N, 4, 4) at once: (q (N, n) nearest each seed, ok (N,)).
+
+        ``seeds`` is (n,) or (N, n) (default: the neutral pose). Rows with ``ok`` False are zeros.
+        Same branches, limits and singularity handling as :meth:`ik`, in numpy.
+        """
+        Ts = np.asarray(Ts, dtype=float)
+        N = len(Ts)
+        seed = self.default_seed if seeds is None else np.asarray(seeds, dtype=float)
+        sth = np.broadcast_to(seed * self.signs, (N, self.n))
+        finite = np.isfinite(Ts.reshape(N, 16)).all(axis=1)
+        if not finite.all():
+            Ts = np.where(finite[:, None, None], Ts, np.eye(4))
+        R = Ts[:, :3, :3]
+        W = (R.reshape(N * 3, 3) @ self._Rp_T).reshape(N, 3, 3)
+        pw = Ts[:, :3, 3] - W @ self._tp
+        th, ok = self._arm_branches_np(pw[:, 0], pw[:, 1], pw[:, 2], sth)  # (N, B, 4), (N, B)
+        t1, pitch = th[..., 0], th[..., 3]
+        w = [[W[:, i, j, None] for j in range(3)] for i in range(3)]
+        c1, s1 = np.cos(t1), np.sin(t1)
+        cp, sp = np.cos(pitch), np.sin(pitch)
+        b11 = c1 * w[0][0] + s1 * w[1][0]
+        b12 = c1 * w[0][1] + s1 * w[1][1]
+        b13 = c1 * w[0][2] + s1 * w[1][2]
+        m21 = -s1 * w[0][0] + c1 * w[1][0]
+        m23 = -s1 * w[0][2] + c1 * w[1][2]
+        m11 = cp * b11 - sp * w[2][0]
+        m13 = cp * b13 - sp * w[2][2]
+        m31 = sp * b11 + cp * w[2][0]
+        m32 = sp * b12 + cp * w[2][1]
+        m33 = sp * b13 + cp * w[2][2]
+        sb = np.hypot(m13, m23)
+        b = np.arctan2(sb, m33)
+        a1, c1w = np.arctan2(m23, m13), np.arctan2(m32, -m31)
+        a2, c2w = np.arctan2(-m23, -m13), np.arctan2(-m32, m31)
+        ok2 = ok.copy()
+        sing = sb <= SINGULAR_EPS
+        if sing.any():
+            for n, k in zip(*np.nonzero(sing)):
+                r = self._singular_wrist(m11[n, k], m21[n, k], m33[n, k], sb[n, k], sth[n, 3], sth[n, 5])
+                if r:
+                    a1[n, k], b[n, k], c1w[n, k] = r[0]
+                else:
+                    ok[n, k] = False
+                ok2[n, k] = False
+        cat = np.concatenate
+        cand = [cat([th[..., i], th[..., i]], 1) for i in range(3)]
+        cand += [cat([a1, a2], 1), cat([b, -b], 1), cat([c1w, c2w], 1)]
+        valid = cat([ok, ok2], 1)
+        d = np.zeros(valid.shape)
+        for i in range(6):
+            v, s_i = cand[i], sth[:, i, None]
+            lo, hi = self._tlo[i], self._thi[i]
+            if i == 0 or (lo == -math.inf and not self._prismatic[i]):
+                v = v + TWO_PI * np.round((s_i - v) / TWO_PI)
+            elif self._prismatic[i]:
+                valid &= (v >= lo - LIMIT_EPS) & (v <= hi + LIMIT_EPS)
+                v = np.clip(v, lo, hi)
+            else:
+                v, inside = _wrap_near_np(v, s_i, lo, hi)
+                valid &= inside
+            cand[i] = v
+            d += (v - s_i) ** 2
+        d[~valid] = np.inf
+        best = np.argmin(d, axis=1)
+        rows = np.arange(N)
+        okN = valid[rows, best] & finite
+        qN = np.stack([c[rows, best] for c in cand], 1) * self.signs
+        qN[~okN] = 0.0
+        return qN, okN
+
+    # -- the spherical wrist, eq. (8) / (11) -----------------------------------------------
+    def _singular_wrist(self, m11: float, m21: float, m33: float, sb: float, s3: float, s5: float
+                        ) -> list[tuple[float, float, float]]:
+        """The wrist at its singularity (sin theta4 ~ 0: the two rolls share one axis).
+
+        Only theta3 + theta5 (theta4 = 0) or theta3 - theta5 (theta4 = pi) is determined. theta3
+        is kept at its seed, clipped into the range where theta5 is also within its limits, so
+        a motion through the singularity does not spin the first roll.
+        """
+        lo3, hi3, lo5, hi5 = self._tlo[3], self._thi[3], self._tlo[5], self._thi[5]
+        b = math.atan2(sb, m33)
+        if m33 > 0:  # theta4 = 0: R = Rz(t3 + t5)
+            sigma, sgn = math.atan2(m21, m11), 1.0
+        else:  # theta4 = pi: R = Rz(t3 - t5) Ry(pi)
+            sigma, sgn = math.atan2(-m21, -m11), -1.0
+        # t5 = sgn * (sigma - t3); t3 nearest its seed such that t5 lies within its limits
+        best = None
+        base = sigma + TWO_PI * round(((s3 + sgn * s5) - sigma) / TWO_PI)
+        for k in (0, -1, 1):
+            sg = base + TWO_PI * k
+            if sgn > 0:
+                lo, hi = max(lo3, sg - hi5), min(hi3, sg - lo5)
+            else:
+                lo, hi = max(lo3, sg + lo5), min(hi3, sg + hi5)
+            if lo > hi:
+                continue
+            t3 = min(max(s3, lo), hi)
+            cost = abs(t3 - s3)
+            if best is None or cost < best[0]:
+                best = (cost, t3, sgn * (sg - t3))
+        return [] if best is None else [(best[1], b, best[2])]
+
+    # -- chain-specific -------------------------------------------------------------------
+    def _arm_fk(self, th: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(rotation of the frame the wrist's first roll turns in, wrist centre), batched."""
+        raise NotImplementedError
+
+    def _arm_branches(self, X: float, Y: float, Z: float, sth: list[float]) -> list[tuple[float, float, float, float]]:
+        """(t1, t2, t3, pitch) for the wrist centre (X, Y, Z); pitch is the total Ry before the wrist."""
+        raise NotImplementedError
+
+    def _arm_branches_np(self, X: np.ndarray, Y: np.ndarray, Z: np.ndarray, sth: np.ndarray
+                         ) -> tuple[np.ndarray, np.ndarray]:
+        raise NotImplementedError
+
+
+def _origin(desc: "RobotDescription", joint: str, free: str, what: str) -> tuple[float, float, float]:
+    """A joint's origin xyz, checking that it has no rotation and only the offsets ``free`` allows."""
+    j = desc.joints[joint]
+    if any(abs(a) > 1e-12 for a in j.rpy):
+        raise HomebotError(f"{desc.source}: joint {joint!r} must have rpy 0 0 0 ({what})", hint=f"it has {list(j.rpy)}")
+    for k, axis in enumerate("xyz"):
+        if axis not in free and abs(j.xyz[k]) > 1e-12:
+            raise HomebotError(
+                f"{desc.source}: joint {joint!r} origin {axis} must be 0 ({what})", hint=f"it is {j.xyz[k]}"
+            )
+    return j.xyz
+
+
+# ---------------------------------------------------------------------------------------------
+# HSR: eq. (1), (3)-(8) generalised to the shoulder, arm-roll and palm offsets
+# ---------------------------------------------------------------------------------------------
+
+
+class HSRKinematics(ArmKinematics):
+    """The HSR's RPRRRR chain (base yaw, lift, arm flex, arm roll, wrist flex, wrist roll).
+
+    Derivation of the position part (eq. (4)-(6) generalised). The wrist centre in the base
+    frame is ``Rz(t1) [u, sy, h + l1 - ax sin t2 + d cos t2]`` with
+    ``u = sx + ax cos t2 + d sin t2``. Its horizontal distance r gives ``u = ±sqrt(r^2 - sy^2)``
+    and ``t1 = atan2(Y, X) - atan2(sy, u)`` (eq. (4) less the lateral offset's angle); then
+    ``ax cos t2 + d sin t2 = u - sx`` is ``rho sin(t2 + alpha) = u - sx`` with
+    ``rho = hypot(ax, d)``, ``alpha = atan2(ax, d)``: two t2 (eq. (5)/(6)), and l1 follows.
+    With sx = sy = ax = h = 0 these are the paper's equations term by term.
+    """
+
+    def __init__(self, desc: "RobotDescription") -> None:
+        super().__init__(desc, arm_axes=("z", "y", "z", "y", "z"))
+        lift, flex, roll, wflex, wroll = desc.arm_joint_names
+        lx, ly, lz = _origin(desc, lift, "xyz", "the lift rides straight up")
+        fx, fy, fz = _origin(desc, flex, "xyz", "shoulder offset")
+        ax, _, d = _origin(desc, roll, "xz", "arm roll offset along the arm")
+        _origin(desc, wflex, "", "the wrist axes intersect")
+        _origin(desc, wroll, "", "the wrist axes intersect")
+        if desc.joints[lift].type != "prismatic":
+            raise HomebotError(f"{desc.source}: {lift!r} must be prismatic for the hsr chain")
+        self.sx, self.sy, self.h = lx + fx, ly + fy, lz + fz
+        self.ax, self.d = ax, d
+        self.rho = math.hypot(ax, d)
+        self.alpha = math.atan2(ax, d)
+
+    @classmethod
+    def from_parameters(cls, d_arm: float, d_wrist: float, sx: float = 0.0, sy: float = 0.0, h: float = 0.0,
+                        ax: float = 0.0, palm_x: float = 0.0, palm_yaw: float = 0.0,
+                        base: "RobotDescription | None" = None) -> "HSRKinematics":
+        """A chain with the given constants (for the zero-offset reduction to the paper's eq.)."""
+        from robots import load_robot
+
+        desc = base or load_robot("hsr")
+        k = cls.__new__(cls)
+        ArmKinematics.__init__(k, desc, arm_axes=("z", "y", "z", "y", "z"))
+        k.sx, k.sy, k.h, k.ax, k.d = sx, sy, h, ax, d_arm
+        k.rho, k.alpha = math.hypot(ax, d_arm), math.atan2(ax, d_arm)
+        k._set_palm(xyz_rpy_matrix((palm_x, 0.0, d_wrist), (0.0, 0.0, palm_yaw)))
+        return k
+
+    def _arm_fk(self, th: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t1, l1, t2 = th[:, 0], th[:, 1], th[:, 2]
+        c1, s1, c2, s2 = np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)
+        u = self.sx + self.ax * c2 + self.d * s2
+        z = self.h + l1 - self.ax * s2 + self.d * c2
+        p = np.stack([c1 * u - s1 * self.sy, s1 * u + c1 * self.sy, z], -1)
+        return _rz(t1) @ _ry(t2), p
+
+    def _arm_branches(self, X: float, Y: float, Z: float, sth: list[float]) -> list[tuple[float, float, float, float]]:
+        sy, sx, rho, alpha = self.sy, self.sx, self.rho, self.alpha
+        r2 = X * X + Y * Y
+        u2 = r2 - sy * sy
+        if u2 < -1e-12:
+            return []
+        u0 = math.sqrt(max(u2, 0.0))
+        phi = math.atan2(Y, X)
+        tlo2, thi2, tlo1, thi1 = self._tlo[2], self._thi[2], self._tlo[1], self._thi[1]
+        out = []
+        for u in ((u0, -u0) if u0 > 1e-12 else (u0,)):
+            if r2 < 1e-24:  # wrist centre on the yaw axis (needs sy = 0): keep the seed's yaw
+                t1 = sth[0]
+            else:
+                t1 = phi - math.atan2(sy, u)
+            w = (u - sx) / rho
+            if w > 1.0 + 1e-12 or w < -1.0 - 1e-12:
+                continue
+            a = math.asin(min(max(w, -1.0), 1.0))
+            for t2 in ((a - alpha, math.pi - a - alpha) if abs(abs(a) - math.pi / 2) > 1e-12 else (a - alpha,)):
+                t2w = _wrap_near(t2, sth[2], tlo2, thi2)
+                if t2w is None:
+                    continue
+                l1 = Z - self.h + self.ax * math.sin(t2w) - self.d * math.cos(t2w)
+                if l1 < tlo1 - LIMIT_EPS or l1 > thi1 + LIMIT_EPS:
+                    continue
+                out.append((t1, l1, t2w, t2w))
+        return out
+
+    def _arm_branches_np(self, X, Y, Z, sth):
+        N = len(X)
+        sy, sx, rho, alpha = self.sy, self.sx, self.rho, self.alpha
+        r2 = X * X + Y * Y
+        u2 = r2 - sy * sy
+        reach = u2 >= -1e-12
+        u0 = np.sqrt(np.maximum(u2, 0.0))
+        phi = np.arctan2(Y, X)
+        u = np.stack([u0, -u0], 1)  # (N, 2)
+        t1 = phi[:, None] - np.arctan2(sy, u)
+        t1 = np.where(r2[:, None] < 1e-24, sth[:, :1], t1)
+        w = (u - sx) / rho
+        wok = (w <= 1.0 + 1e-12) & (w >= -1.0 - 1e-12)
+        a = np.arcsin(np.clip(w, -1.0, 1.0))
+        t2 = np.stack([a - alpha, math.pi - a - alpha], 2)  # (N, 2, 2)
+        t2 = t2 - TWO_PI * np.round(t2 / TWO_PI)
+        l1 = Z[:, None, None] - self.h + self.ax * np.sin(t2) - self.d * np.cos(t2)
+        ok = np.broadcast_to((reach[:, None] & wok)[:, :, None], (N, 2, 2)).copy()
+        ok[:, 1, :] &= u0[:, None] > 1e-12  # u = -0 duplicates u = +0
+        t1b = np.broadcast_to(t1[:, :, None], (N, 2, 2))
+        th = np.stack([t1b, l1, t2, t2], -1).reshape(N, 4, 4)
+        return th, ok.reshape(N, 4)
+
+
+# ---------------------------------------------------------------------------------------------
+# MSR-1: eq. (2), (9)-(11)
+# ---------------------------------------------------------------------------------------------
+
+
+class MSR1Kinematics(ArmKinematics):
+    """The MSR-1's RRRRRR chain (virtual base yaw, shoulder pitch, elbow pitch, wrist roll,
+    wrist pitch, hand roll). The shoulder sits on the yaw axis at height h, as eq. (2) assumes.
+
+    Eq. (9) is the elbow-up branch; the elbow-down branch negates t3 and adds the same shoulder
+    correction instead of subtracting it; the "reach behind" branch turns the yaw by pi and
+    negates the horizontal distance.
+    """
+
+    def __init__(self, desc: "RobotDescription") -> None:
+        super().__init__(desc, arm_axes=("y", "y", "z", "y", "z"))
+        sh, el, wr, wp, hr = desc.arm_joint_names
+        self.h = _origin(desc, sh, "z", "the shoulder is on the yaw axis, eq. (2)")[2]
+        self.dl = _origin(desc, el, "z", "d_LARM along the arm")[2]
+        self.du = _origin(desc, wr, "z", "d_UARM along the arm")[2]
+        _origin(desc, wp, "", "the wrist axes intersect")
+        _origin(desc, hr, "", "the wrist axes intersect")
+
+    def _arm_fk(self, th: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        t1, t2, t3 = th[:, 0], th[:, 1], th[:, 2]
+        x = self.dl * np.sin(t2) + self.du * np.sin(t2 + t3)
+        z = self.h + self.dl * np.cos(t2) + self.du * np.cos(t2 + t3)
+        p = np.stack([np.cos(t1) * x, np.sin(t1) * x, z], -1)
+        return _rz(t1) @ _ry(t2 + t3), p
+
+    def _arm_branches(self, X: float, Y: float, Z: float, sth: list[float]) -> list[tuple[float, float, float, float]]:
+        dl, du = self.dl, self.du
+        z = Z - self.h
+        r = math.hypot(X, Y)
+        if r < 1e-12:
+            yaws = ((sth[0], 0.0),)
+        else:
+            phi = math.atan2(Y, X)
+            yaws = ((phi, r), (phi + math.pi, -r))
+        D2 = r * r + z * z
+        c3 = (D2 - dl * dl - du * du) / (2.0 * dl * du)
+        if c3 > 1.0 + 1e-12 or c3 < -1.0 - 1e-12:
+            return []
+        e = math.acos(min(max(c3, -1.0), 1.0))
+        s1, s2 = sth[1], sth[2]
+        lo1, hi1, lo2, hi2 = self._tlo[1], self._thi[1], self._tlo[2], self._thi[2]
+        out = []
+        for t1, rho in yaws:
+            beta = math.atan2(rho, z)
+            for t3 in ((e, -e) if e > 1e-12 else (e,)):
+                t2 = beta - math.atan2(du * math.sin(t3), dl + du * math.cos(t3))
+                t2w = t2 if (-PI <= t2 - s1 <= PI and lo1 <= t2 <= hi1) else _wrap_near(t2, s1, lo1, hi1)
+                if t2w is None:
+                    continue
+                t3w = t3 if (-PI <= t3 - s2 <= PI and lo2 <= t3 <= hi2) else _wrap_near(t3, s2, lo2, hi2)
+                if t3w is None:
+                    continue
+                out.append((t1, t2w, t3w, t2w + t3w))
+        return out
+
+    def _arm_branches_np(self, X, Y, Z, sth):
+        N = len(X)
+        dl, du = self.dl, self.du
+        z = Z - self.h
+        r = np.hypot(X, Y)
+        phi = np.where(r < 1e-12, sth[:, 0], np.arctan2(Y, X))
+        t1 = np.stack([phi, phi + math.pi], 1)  # (N, 2)
+        rho = np.stack([r, -r], 1)
+        c3 = (r * r + z * z - dl * dl - du * du) / (2.0 * dl * du)
+        reach = (c3 <= 1.0 + 1e-12) & (c3 >= -1.0 - 1e-12)
+        e = np.arccos(np.clip(c3, -1.0, 1.0))
+        t3 = np.stack([e, -e], 1)  # (N, 2)
+        beta = np.arctan2(rho, z[:, None])  # (N, 2)
+        t2 = beta[:, :, None] - np.arctan2(du * np.sin(t3), dl + du * np.cos(t3))[:, None, :]  # (N, yaw, elbow)
+        t2 = t2 - TWO_PI * np.round(t2 / TWO_PI)
+        t3b = np.broadcast_to(t3[:, None, :], (N, 2, 2))
+        ok = np.broadcast_to(reach[:, None, None], (N, 2, 2)).copy()
+        ok[:, 1, :] &= (r > 1e-12)[:, None]
+        ok[:, :, 1] &= (e > 1e-12)[:, None]
+        t1b = np.broadcast_to(t1[:, :, None], (N, 2, 2))
+        th = np.stack([t1b, t2, t3b, t2 + t3b], -1).reshape(N, 4, 4)
+        return th, ok.reshape(N, 4)
+
+
+def build_kinematics(desc: "RobotDescription") -> ArmKinematics:
+    """The kinematics of ``desc``'s arm chain (``arm.chain`` in the parameter file)."""
+    chain = desc.data.arm.chain
+    if chain == "hsr":
+        return HSRKinematics(desc)
+    if chain == "msr1":
+        return MSR1Kinematics(desc)
+    raise HomebotError(f"{desc.source}: unknown arm chain {chain!r}", hint="use hsr or msr1")  # pragma: no cover
