@@ -203,9 +203,11 @@ def compile_expr(text: str) -> Expr:
         tree = _parser().parse(text)
     except UnexpectedInput as exc:
         col = getattr(exc, "column", None)
-        col = col if isinstance(col, int) and col > 0 else len(text) + 1
+        ended = not (isinstance(col, int) and col > 0)
+        if ended:  # the text ended too early: point at its last token ("$n >" -> the '>')
+            col = len(text.rstrip())
         raise ExprError(
-            f"bad condition at column {col}: {text!r}",
+            f"bad condition at column {col}: {text!r}" + (" (it ends too early)" if ended else ""),
             column=col,
             hint="conditions use ==, !=, <, <=, >, >=, in, and, or, not, numbers, 'strings', $keys and len()",
         ) from None

@@ -21,8 +21,9 @@ Semantics:
   ``abort`` (default; record the rest as ``skipped`` and end ``failed``), ``skip`` (go on with
   the next) or ``retry(n)`` (run the task again with a fresh machine, up to n more times,
   then apply ``abort``). :func:`parse_policy` reads ``"abort-rest"``, ``"skip"``, ``"retry(2)"``.
-- The queue ends when it is empty - ``succeeded`` if every task that ran succeeded, ``failed``
-  otherwise - unless ``keep_alive`` (the REPL), in which case it stays RUNNING, waiting.
+- The queue ends when it is empty - ``succeeded`` unless a task finally failed (after its
+  retries; a cancelled task is not a failure), ``failed`` otherwise - unless ``keep_alive``
+  (the REPL), in which case it stays RUNNING, waiting for more.
 
 Every change is a ``queue`` trace line; :attr:`records` keep each task's outcome and times.
 """
@@ -125,7 +126,7 @@ class TaskQueue(Node):
 
     __slots__ = (
         "factory", "policy", "keep_alive", "_pending", "_inbox", "_current", "_machine", "_attempts",
-        "_records", "_paused", "_aborted", "_started", "_scope", "_rtime",
+        "_records", "_paused", "_aborted", "_started", "_scope", "_rtime", "_failures",
     )
     kind = "queue"
 
@@ -150,6 +151,7 @@ class TaskQueue(Node):
         self._records: list[TaskRecord] = []
         self._paused = False
         self._aborted = False
+        self._failures = 0
         self._started: float | None = None
         self._scope: Blackboard | None = None
         self._rtime: Runtime | None = None
@@ -279,6 +281,7 @@ class TaskQueue(Node):
         if pol.kind == "retry" and attempts <= pol.retries:
             self._start(task, attempts + 1)  # type: ignore[arg-type]
             return
+        self._failures += 1
         if pol.kind in ("abort", "retry"):
             self._aborted = True
             for t in self._pending:
@@ -288,6 +291,7 @@ class TaskQueue(Node):
 
     def _enter(self) -> None:
         self._aborted = False
+        self._failures = 0
 
     def _update(self) -> str:
         inbox = self._inbox
@@ -315,7 +319,7 @@ class TaskQueue(Node):
                 continue
             if self.keep_alive:
                 return RUNNING
-            return SUCCEEDED if all(r.succeeded or r.outcome == CANCELLED for r in self._records) else FAILED
+            return SUCCEEDED if self._failures == 0 else FAILED
 
     def _halt(self) -> None:
         if self._machine is not None:
