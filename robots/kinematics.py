@@ -51,7 +51,7 @@ LIMIT_EPS = 1e-9
 """Joint values this far outside a limit (rounding) are clamped onto it, not rejected."""
 SINGULAR_EPS = 1e-10
 """sin(theta4) below this is the wrist singularity (error of ignoring it <= this, per radian)."""
-DEDUPE_EPS = 1e-9
+BATCH_CHUNK = 4096
 
 
 # ---------------------------------------------------------------------------------------------
@@ -285,11 +285,22 @@ class ArmKinematics:
         """Solve N poses (N, 4, 4) at once: (q (N, n) nearest each seed, ok (N,)).
 
         ``seeds`` is (n,) or (N, n) (default: the neutral pose). Rows with ``ok`` False are zeros.
-        Same branches, limits and singularity handling as :meth:`ik`, in numpy.
+        Same branches, limits and singularity handling as :meth:`ik`, in numpy; worked in
+        chunks of :data:`BATCH_CHUNK` targets so the temporaries stay in cache.
         """
         Ts = np.asarray(Ts, dtype=float)
+        if Ts.ndim != 3 or Ts.shape[1:] != (4, 4):
+            raise ValueError(f"ik_batch expects an (N, 4, 4) array, got shape {Ts.shape}")
         N = len(Ts)
         seed = self.default_seed if seeds is None else np.asarray(seeds, dtype=float)
+        if N > BATCH_CHUNK:
+            seed = np.broadcast_to(seed, (N, self.n))
+            parts = [self._ik_chunk(Ts[i:i + BATCH_CHUNK], seed[i:i + BATCH_CHUNK]) for i in range(0, N, BATCH_CHUNK)]
+            return np.concatenate([p[0] for p in parts]), np.concatenate([p[1] for p in parts])
+        return self._ik_chunk(Ts, seed)
+
+    def _ik_chunk(self, Ts: np.ndarray, seed: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        N = len(Ts)
         sth = np.broadcast_to(seed * self.signs, (N, self.n))
         finite = np.isfinite(Ts.reshape(N, 16)).all(axis=1)
         if not finite.all():
