@@ -9,7 +9,8 @@ Grammar (a Lark LALR grammar, so errors point at the column)::
     cmp    := value (("==" | "!=" | "<" | "<=" | ">" | ">=" | "in" | "not in") value)?
     value  := NUMBER | STRING | true | false | null | $key | $key.field... | len(expr) | (expr)
 
-``$key`` reads the blackboard (``$pose.x`` reads field ``x`` of a dict or object value);
+``$key`` reads the blackboard (``$pose.x`` reads field ``x`` of a dict or object value; a
+field may not start with ``_``, so no dunder attribute is reachable);
 strings are single- or double-quoted. ``compile_expr(text)`` parses once (when the mission loads)
 and returns an :class:`Expr` with ``keys`` (the blackboard keys it reads, for the validator's
 read-before-write check) and ``evaluate(lookup)``. Comparing a string with a number, or reading
@@ -43,7 +44,7 @@ CMP.2: "==" | "!=" | "<=" | ">=" | "<" | ">" | /not\s+in\b/ | /in\b/
       | KEY -> key
       | "len" "(" or_ ")" -> length
       | "(" or_ ")"
-KEY: "$" /[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z_][A-Za-z0-9_]*)*/
+KEY: "$" /[A-Za-z_][A-Za-z0-9_]*(\.[A-Za-z][A-Za-z0-9_]*)*/
 STRING: /"(?:[^"\\]|\\.)*"/ | /'(?:[^'\\]|\\.)*'/
 NUMBER: /-?\d+(\.\d+)?([eE][-+]?\d+)?/
 %import common.WS
