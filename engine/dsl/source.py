@@ -199,8 +199,9 @@ def load_text(text: str | bytes, file: str = "<string>") -> Document:
         raise SourceErrors([SourceProblem(file, 1, 1, f"file is larger than the {MAX_BYTES}-byte limit",
                                           "split the mission into machines and `include:` them", "too-large")])
     doc = Document(file, None, text.splitlines())
-    loader = _NoAliasComposer(text)
+    loader = None
     try:
+        loader = _NoAliasComposer(text)
         node = loader.get_single_node()
     except _AliasFound as exc:
         raise SourceErrors([SourceProblem(
@@ -217,10 +218,18 @@ def load_text(text: str | bytes, file: str = "<string>") -> Document:
         raise SourceErrors([SourceProblem(file, line, column, message,
                                           "check the indentation and the `key: value` form near here",
                                           "yaml-syntax")]) from None
+    except yaml.reader.ReaderError as exc:
+        before = text[: exc.position]
+        line = before.count("\n") + 1
+        column = exc.position - (before.rfind("\n") + 1) + 1
+        raise SourceErrors([SourceProblem(
+            file, line, column, f"character {exc.character!r} is not allowed in YAML text",
+            "remove the control character", "bad-character")]) from None
     except yaml.YAMLError as exc:
         raise SourceErrors([SourceProblem(file, 1, 1, f"YAML error: {exc}", None, "yaml-syntax")]) from None
     finally:
-        loader.dispose()
+        if loader is not None:
+            loader.dispose()
     if node is None:
         raise SourceErrors([SourceProblem(file, 1, 1, "file is empty", "a mission starts with `version: 1`",
                                           "empty")])
