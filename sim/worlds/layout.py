@@ -40,9 +40,9 @@ def colour(name: str | tuple[float, float, float]) -> tuple[float, float, float]
 
 @dataclass(frozen=True)
 class Part:
-    """One primitive: a box (``size`` = half extents) or a cylinder (``size`` = radius, length)."""
+    """One primitive: box (``size`` = half extents), cylinder or capsule (radius, length), sphere (radius)."""
 
-    shape: Literal["box", "cylinder"]
+    shape: Literal["box", "cylinder", "sphere", "capsule"]
     pos: tuple[float, float, float]
     size: tuple[float, ...]
     colour: str = "wood"
@@ -59,6 +59,7 @@ class LinkSpec:
     parent: int = -1
     joint: Literal["fixed", "revolute", "prismatic"] = "fixed"
     origin: tuple[float, float, float] = (0.0, 0.0, 0.0)  # joint position in the parent frame
+    origin_rpy: tuple[float, float, float] = (0.0, 0.0, 0.0)  # joint frame orientation in the parent
     axis: tuple[float, float, float] = (0.0, 0.0, 1.0)
     limits: tuple[float, float] = (0.0, 0.0)
     mass: float = 0.0

@@ -52,7 +52,7 @@ class Door(Strict):
     opens_into: str
     lever: bool = True
     latch_angle_deg: float = Field(30.0, gt=0, lt=80, description="lever angle that releases the latch")
-    lever_spring: float = Field(0.6, gt=0, description="N·m/rad of the lever's return spring")
+    lever_spring: float = Field(0.8, gt=0, description="N·m: torque of the lever's return spring")
     hinge_friction: float = Field(0.3, ge=0, description="N·m of hinge friction")
     colour: str = "brown"
 

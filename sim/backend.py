@@ -1,0 +1,204 @@
+"""The PyBullet backend of the HAL: ``create_backend(robot=, world=, seed=, gui=, record=)``.
+
+The simulation advances only in :meth:`SimBackend.step`: the robot's controllers run once, the
+furniture's latches and seals are updated, and then ``round(dt * 240)`` physics steps of 1/240 s
+run. Nothing depends on wall time, so one seed gives one trace. DIRECT (headless) by default;
+``gui=True`` opens the PyBullet window; ``record=DIR`` writes a third-person view and the robot's
+camera as PNG frames (10 per simulated second) and, at close, an MP4 of each.
+
+Ground truth for tests and for explicitly named oracles lives in :class:`Oracle`
+(``backend.oracle``): object poses, joint angles of doors and drawers, segmentation masks.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import math
+import os
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pybullet as pb
+from pybullet_utils.bullet_client import BulletClient
+
+from engine.errors import HomebotError
+from robots.hal import Pose2D, RGBDImage
+from sim.robot import SimRobot
+from sim.sensors import load_renderer, pose_matrix, render
+from sim.world import PHYSICS_HZ, SimWorld
+from sim.worlds import DEFAULT_WORLD
+from sim.worlds.loader import World, load_world
+
+
+@contextlib.contextmanager
+def quiet_stdout():  # type: ignore[no-untyped-def]
+    """Silence PyBullet's C-level prints (``argv[0]=``, URDF merge notes) on file descriptor 1."""
+    try:
+        fd = os.dup(1)
+    except OSError:
+        yield
+        return
+    try:
+        with open(os.devnull, "w") as null:
+            import sys
+
+            sys.stdout.flush()
+            os.dup2(null.fileno(), 1)
+            try:
+                yield
+            finally:
+                sys.stdout.flush()
+                os.dup2(fd, 1)
+    finally:
+        os.close(fd)
+
+
+class Oracle:
+    """Ground truth, by name, for tests, benchmarks and skills that say they cheat."""
+
+    def __init__(self, backend: "SimBackend") -> None:
+        self._b = backend
+
+    def object_pose(self, name: str) -> np.ndarray:
+        bid = self._b.world.objects[name]
+        return pose_matrix(*self._b.pc.getBasePositionAndOrientation(bid))
+
+    def door_angles(self, name: str) -> tuple[float, float]:
+        """(hinge, lever) angles in radians of a hinged door."""
+        return self._b.world.doors[name].angles(self._b.pc)
+
+    def drawer_opening(self, key: str) -> float:
+        d = self._b.world.drawers[key]
+        return self._b.pc.getJointState(d.body, d.joint)[0]
+
+    def fridge_angle(self, name: str) -> float:
+        d = self._b.world.fridge_doors[name]
+        return self._b.pc.getJointState(d.body, d.joint)[0]
+
+    def segmentation(self, camera: str | None = None) -> RGBDImage:
+        """A capture with per-pixel body ids; ``names`` maps ids to object/furniture names."""
+        robot = self._b.robot
+        cam = robot.cameras[camera] if camera else robot.camera
+        return cam.capture_with_segmentation()
+
+    @property
+    def names(self) -> dict[int, str]:
+        return dict(self._b.world.names)
+
+
+class SimBackend:
+    """One robot in one world inside its own PyBullet client."""
+
+    def __init__(self, robot: str = "hsr", world: str | Path | World = DEFAULT_WORLD, seed: int = 0, gui: bool = False,
+                 record: str | Path | None = None, people: bool = True, echo: Any = print, egl: bool = True) -> None:
+        from robots import load_robot
+
+        self.seed = int(seed)
+        self.time = 0.0
+        self.ticks = 0
+        description = load_robot(robot)
+        self.spec = world if isinstance(world, World) else load_world(world, seed=self.seed)
+        self.world_path: Path | None = self.spec.path
+        with quiet_stdout():
+            self.pc = BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
+            if gui:
+                self.pc.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0)
+            self.renderer, self.renderer_name = load_renderer(self.pc, prefer_egl=egl)
+            self.world = SimWorld.build(self.spec, self.pc, with_people=people)
+            sx, sy, syaw = self.spec.geometry.robot_start
+            movable = list(self.world.objects.values())
+            out = Path(record) if record else None
+            if out is not None:
+                out.mkdir(parents=True, exist_ok=True)
+            self.robot = SimRobot(self.pc, description, self._now, Pose2D(sx, sy, math.radians(syaw)), self.renderer,
+                                  self.seed, lambda: movable, out, echo)
+        self.world.names[self.robot.body] = f"robot {description.name}"
+        self.oracle = Oracle(self)
+        self.record_dir = Path(record) if record else None
+        self._frames = 0
+        self._next_frame = 0.0
+        self._closed = False
+        for _ in range(int(0.25 * PHYSICS_HZ)):  # let objects settle before the first tick
+            self.world.before_tick()
+            self.robot.control(0.0, 1.0 / PHYSICS_HZ)
+            self.pc.stepSimulation()
+        self.robot.after_tick()
+
+    def _now(self) -> float:
+        return self.time
+
+    def step(self, dt: float) -> None:
+        """Advance the world by ``dt`` seconds of simulated time (the only way it advances)."""
+        if self._closed:
+            raise HomebotError("the simulation backend is closed")
+        n = max(1, int(round(dt * PHYSICS_HZ)))
+        self.robot.control(self.time, dt)
+        self.world.before_tick()
+        for _ in range(n):
+            self.pc.stepSimulation()
+        self.time += n / PHYSICS_HZ
+        self.ticks += 1
+        self.world.animate(self.time)
+        self.robot.after_tick()
+        if self.record_dir is not None and self.time + 1e-9 >= self._next_frame:
+            self._record_frame()
+            self._next_frame += 0.1
+
+    # -- recording -------------------------------------------------------------------------
+    def third_person_view(self, width: int = 640, height: int = 480) -> np.ndarray:
+        """An RGB image from 2.5 m behind and 1.8 m above the robot, looking at it."""
+        from robots.hal import CameraIntrinsics
+
+        p = self.robot.base.pose
+        eye = np.array([p.x - 2.5 * math.cos(p.yaw), p.y - 2.5 * math.sin(p.yaw), 1.8])
+        target = np.array([p.x, p.y, 0.7])
+        z = (target - eye) / np.linalg.norm(target - eye)
+        x = np.cross(z, [0, 0, 1.0])
+        x /= np.linalg.norm(x)
+        y = np.cross(z, x)
+        T = np.eye(4)
+        T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, y, z, eye
+        rgb, _, _ = render(self.pc, T, CameraIntrinsics.from_fov(width, height, math.radians(70)), 0.05, 30.0, self.renderer)
+        return rgb
+
+    def _record_frame(self) -> None:
+        import cv2
+
+        assert self.record_dir is not None
+        third = self.third_person_view()
+        cam = self.robot.camera.capture().rgb
+        cv2.imwrite(str(self.record_dir / f"third_{self._frames:05d}.png"), cv2.cvtColor(third, cv2.COLOR_RGB2BGR))
+        cv2.imwrite(str(self.record_dir / f"camera_{self._frames:05d}.png"), cv2.cvtColor(cam, cv2.COLOR_RGB2BGR))
+        self._frames += 1
+
+    def _write_videos(self) -> None:
+        import cv2
+
+        assert self.record_dir is not None
+        for kind in ("third", "camera"):
+            frames = sorted(self.record_dir.glob(f"{kind}_*.png"))
+            if not frames:
+                continue
+            first = cv2.imread(str(frames[0]))
+            h, w = first.shape[:2]
+            writer = cv2.VideoWriter(str(self.record_dir / f"{kind}.mp4"), cv2.VideoWriter_fourcc(*"mp4v"), 10.0, (w, h))
+            for f in frames:
+                writer.write(cv2.imread(str(f)))
+            writer.release()
+
+    def close(self) -> None:
+        if self._closed:
+            return
+        self._closed = True
+        if self.record_dir is not None:
+            self._write_videos()
+        self.world.close()
+        with contextlib.suppress(Exception):
+            self.pc.disconnect()
+
+
+def create_backend(robot: str | None = None, world: str | None = None, seed: int = 0, gui: bool = False,
+                   record: str | None = None, **options: Any) -> SimBackend:
+    """Factory registered as backend ``sim`` (defaults: robot ``hsr``, world ``apartment``)."""
+    return SimBackend(robot=robot or "hsr", world=world or DEFAULT_WORLD, seed=seed, gui=gui, record=record, **options)

@@ -1,0 +1,162 @@
+"""Simulated sensors from the robots' own mounts: RGB-D cameras, the 2-D lidar, wrist F/T.
+
+Cameras render with PyBullet's EGL plugin when it loads (headless OpenGL; about 15-18 ms for
+640x480 on Mesa's software driver here) and with the built-in TinyRenderer otherwise (about
+100 ms); the choice is logged once per process. Depth is linearised from the z-buffer to metres
+along the optical axis (``far*near/(far-(far-near)*d)``); pixels beyond the camera's far plane
+are ``nan``. Segmentation masks are never part of a capture: only :class:`Oracle` hands them out,
+so perception code cannot use ground truth by accident.
+
+The lidar casts its beams in one ``rayTestBatch`` from the laser link's pose.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+import pkgutil
+from typing import TYPE_CHECKING
+
+import numpy as np
+import pybullet as pb
+
+from robots.hal import CameraIntrinsics, LaserScan, RGBDImage, Wrench
+
+if TYPE_CHECKING:
+    from sim.robot import SimRobot
+
+log = logging.getLogger("homebot.sim")
+_LOGGED = False
+
+
+def load_renderer(pc, prefer_egl: bool = True) -> tuple[int, str]:  # type: ignore[no-untyped-def]
+    """Load the EGL plugin into this client if possible: (renderer flag, its name)."""
+    global _LOGGED
+    renderer, name = pb.ER_TINY_RENDERER, "tiny"
+    if prefer_egl:
+        egl = pkgutil.get_loader("eglRenderer")
+        if egl is not None:
+            plugin = pc.loadPlugin(egl.get_filename(), "_eglRendererPlugin")
+            if plugin >= 0:
+                renderer, name = pb.ER_BULLET_HARDWARE_OPENGL, "egl"
+    if not _LOGGED:
+        log.info("camera renderer: %s", "EGL plugin (hardware OpenGL path)" if name == "egl" else "TinyRenderer (software)")
+        _LOGGED = True
+    return renderer, name
+
+
+def pose_matrix(pos, orn) -> np.ndarray:  # type: ignore[no-untyped-def]
+    T = np.eye(4)
+    T[:3, :3] = np.array(pb.getMatrixFromQuaternion(orn)).reshape(3, 3)
+    T[:3, 3] = pos
+    return T
+
+
+def render(pc, T: np.ndarray, K: CameraIntrinsics, near: float, far: float, renderer: int, segmentation: bool = False):  # type: ignore[no-untyped-def]
+    """Render from optical frame ``T`` (z forward, x right, y down): rgb, metric depth, seg or None."""
+    eye = T[:3, 3]
+    target = eye + T[:3, 2]
+    up = -T[:3, 1]
+    view = pb.computeViewMatrix(eye.tolist(), target.tolist(), up.tolist())
+    proj = pb.computeProjectionMatrixFOV(math.degrees(K.vertical_fov), K.width / K.height, near, far)
+    flags = 0 if segmentation else pb.ER_NO_SEGMENTATION_MASK
+    _, _, rgba, zbuf, seg = pc.getCameraImage(K.width, K.height, view, proj, renderer=renderer, flags=flags)
+    rgb = np.asarray(rgba, np.uint8).reshape(K.height, K.width, 4)[:, :, :3].copy()
+    z = np.asarray(zbuf, np.float32).reshape(K.height, K.width)
+    depth = (far * near / (far - (far - near) * z)).astype(np.float32)
+    depth[z >= 1.0 - 1e-7] = np.nan
+    return rgb, depth, (np.asarray(seg, np.int32).reshape(K.height, K.width) if segmentation else None)
+
+
+class SimCamera:
+    """An RGB-D camera on a robot link (the link frame is the optical frame)."""
+
+    def __init__(self, robot: "SimRobot", name: str, mount) -> None:  # type: ignore[no-untyped-def]
+        self._robot = robot
+        self._name = name
+        self._mount = mount
+        self._link = robot.link_index(mount.link)
+        self._K = mount.intrinsics
+
+    @property
+    def name(self) -> str:
+        return self._name
+
+    @property
+    def frame_id(self) -> str:
+        return self._mount.link
+
+    @property
+    def intrinsics(self) -> CameraIntrinsics:
+        return self._K
+
+    def pose(self) -> np.ndarray:
+        return self._robot.link_pose(self._link)
+
+    def capture(self) -> RGBDImage:
+        T = self.pose()
+        rgb, depth, _ = render(self._robot.pc, T, self._K, self._mount.near, self._mount.far, self._robot.renderer)
+        return RGBDImage(rgb, depth, self._K, T, self._robot.clock(), self._mount.link)
+
+    def capture_with_segmentation(self) -> RGBDImage:
+        """Ground truth body ids per pixel: used by :class:`Oracle` only."""
+        T = self.pose()
+        rgb, depth, seg = render(self._robot.pc, T, self._K, self._mount.near, self._mount.far, self._robot.renderer, True)
+        return RGBDImage(rgb, depth, self._K, T, self._robot.clock(), self._mount.link, segmentation=seg)
+
+
+class SimLidar:
+    """The planar laser: one batched ray cast per scan from the mount's pose."""
+
+    def __init__(self, robot: "SimRobot", mount) -> None:  # type: ignore[no-untyped-def]
+        self._robot = robot
+        self._mount = mount
+        self._link = robot.link_index(mount.link)
+        a = np.asarray(mount.angles, dtype=float)
+        self._dirs = np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)])
+        self._reach = min(float(mount.range_max), 30.0)  # nothing in a home is further
+
+    @property
+    def frame_id(self) -> str:
+        return self._mount.link
+
+    def scan(self) -> LaserScan:
+        T = self._robot.link_pose(self._link)
+        R, p = T[:3, :3], T[:3, 3]
+        d = self._dirs @ R.T
+        starts = p + d * self._mount.range_min
+        ends = p + d * self._reach
+        hits = self._robot.pc.rayTestBatch(starts.tolist(), ends.tolist())
+        frac = np.array([h[2] for h in hits])
+        ids = np.array([h[0] for h in hits])
+        r = self._mount.range_min + frac * (self._reach - self._mount.range_min)
+        r = np.where((ids >= 0) & (frac < 1.0), r, np.inf)
+        return LaserScan(r.astype(np.float32), float(self._mount.angle_min), float(self._mount.angle_increment),
+                         float(self._mount.range_min), float(self._mount.range_max), T, self._robot.clock(), self._mount.link)
+
+
+class SimForceTorque:
+    """Wrist F/T from the reaction force in the sensor joint (``enableJointForceTorqueSensor``)."""
+
+    def __init__(self, robot: "SimRobot", spec) -> None:  # type: ignore[no-untyped-def]
+        self._robot = robot
+        self._joint = robot.joint_index(spec.joint)
+        robot.pc.enableJointForceTorqueSensor(robot.body, self._joint, True)
+        self._offset = np.zeros(6)
+
+    def _read(self) -> np.ndarray:
+        return np.array(self._robot.pc.getJointState(self._robot.body, self._joint)[2], dtype=float)
+
+    def _wrench(self, v: np.ndarray) -> Wrench:
+        return Wrench(tuple(v[:3].tolist()), tuple(v[3:].tolist()), self._robot.clock())  # type: ignore[arg-type]
+
+    @property
+    def raw(self) -> Wrench:
+        return self._wrench(self._read())
+
+    @property
+    def wrench(self) -> Wrench:
+        return self._wrench(self._read() - self._offset)
+
+    def reset(self) -> None:
+        self._offset = self._read()
