@@ -12,6 +12,7 @@ through :class:`engine.errors.SourceErrors`; the key path is named in the messag
 
 from __future__ import annotations
 
+import difflib
 import math
 from functools import cached_property
 from pathlib import Path
@@ -180,13 +181,27 @@ def parse_robot_file(path: Path) -> schema.RobotFile:
     try:
         data = schema.RobotFile.model_validate(raw)
     except ValidationError as exc:
-        for err in exc.errors():
-            loc = tuple(p for p in err["loc"] if not (isinstance(p, str) and p.startswith("function-")))
+        errors = [(tuple(p for p in e["loc"] if not (isinstance(p, str) and p.startswith("function-"))), e)
+                  for e in exc.errors()]
+        missing = {loc: e for loc, e in errors if e["type"] == "missing"}
+        explained = set()  # a missing key that is a misspelt extra key is reported once, at the typo
+        for loc, err in errors:
+            if err["type"] == "extra_forbidden":
+                siblings = [str(m[-1]) for m in missing if m[:-1] == loc[:-1]]
+                explained.update(loc[:-1] + (n,) for n in difflib.get_close_matches(str(loc[-1]), siblings, n=1))
+        for loc, err in errors:
+            if loc in explained:
+                continue
             msg = err["msg"].removeprefix("Value error, ")
             at_key = err["type"] == "extra_forbidden"
-            hint = "remove or rename this key" if at_key else None
-            if err["type"] == "missing":
-                hint = f"add `{loc[-1]}:`" if loc else None
+            hint = None
+            if at_key:
+                siblings = [str(m[-1]) for m in missing if m[:-1] == loc[:-1]]
+                near = difflib.get_close_matches(str(loc[-1]), siblings, n=1)
+                hint = f"did you mean {near[0]!r}?" if near else "remove or rename this key"
+                msg = f"unknown key {loc[-1]!r}"
+            elif err["type"] == "missing" and loc:
+                hint = f"add `{loc[-1]}:`"
             rep.add(loc, msg, hint, at_key=at_key)
         raise SourceErrors(rep.problems) from None
     _check_references(data, rep)
