@@ -11,7 +11,8 @@ One tick of :meth:`Runner.step`:
 
 :meth:`Runner.run` repeats this until the root finishes, ``max_ticks`` or ``max_time`` is reached,
 or :meth:`Runner.cancel` was called; in the last three cases the root is halted, so every
-running skill cleans up. An exception from a skill halts the tree, writes ``error`` and
+running skill cleans up (a Ctrl-C also halts the tree, ends the trace with reason
+``interrupted`` and is re-raised for the CLI). An exception from a skill halts the tree, writes ``error`` and
 ``end`` lines, closes the trace and propagates (a :class:`engine.errors.HomebotError` naming
 the state path). With ``realtime=True`` the runner sleeps between ticks to keep pace with the
 wall clock (for a GUI or a real robot); the ticks themselves never sleep.
@@ -49,7 +50,8 @@ class RunResult:
     """How a run ended.
 
     ``outcome`` is the root's outcome, or ``halted`` when a limit or a cancel stopped it;
-    ``reason`` is one of finished, max_ticks, max_time, cancelled.
+    ``reason`` is one of finished, max_ticks, max_time, cancelled (or the reason given to
+    :meth:`Runner.cancel`), interrupted, error.
     """
 
     outcome: str
@@ -135,6 +137,9 @@ class Runner:
             log=self.log,
         )
         self.tracer.event("", "start", root=self.root.name, period=self.clock.period, **self.meta)
+        if self.tracer.enabled:  # the inputs the run starts from, so a trace is self-contained
+            for key, value in self.blackboard.local().items():
+                self.tracer.event("", "bb", key=key, value=value)
         self.root.setup(rt, "", self.blackboard)
         self._set_up = True
 
@@ -173,11 +178,13 @@ class Runner:
             self.root.halt()
         except Exception:  # noqa: BLE001 - the first error is the one to report
             pass
-        msg = getattr(exc, "message", None) or f"{type(exc).__name__}: {exc}"
-        tracer.event("", "error", message=msg)
-        tracer.event("", "end", status=HALTED, reason="error")
+        reason = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
+        if reason == "error":
+            msg = getattr(exc, "message", None) or f"{type(exc).__name__}: {exc}"
+            tracer.event("", "error", message=msg)
+        tracer.event("", "end", status=HALTED, reason=reason)
         tracer.close()
-        self.finished = RunResult(HALTED, "error", self.ticks, self.clock.now(), False, self.blackboard.local())
+        self.finished = RunResult(HALTED, reason, self.ticks, self.clock.now(), False, self.blackboard.local())
 
     def _stop(self, reason: str) -> RunResult:
         """Halt the root and end the run with ``reason``."""
@@ -211,6 +218,10 @@ class Runner:
                 if self.realtime:
                     delay = wall0 + self.ticks * self.clock.period - time.monotonic()
                     if delay > 0:
-                        time.sleep(delay)
+                        try:
+                            time.sleep(delay)
+                        except KeyboardInterrupt:  # Ctrl-C between ticks: clean up, then re-raise
+                            self._stop("interrupted")
+                            raise
         finally:
             self.tracer.close()

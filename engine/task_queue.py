@@ -26,6 +26,9 @@ Semantics:
   (the REPL), in which case it stays RUNNING, waiting for more.
 
 Every change is a ``queue`` trace line; :attr:`records` keep each task's outcome and times.
+:meth:`snapshot` is what another thread (the REPL, the live view) reads: an immutable view
+published at the end of each queue tick. Because the factory runs when a task starts, a task
+machine file edited while the queue runs is picked up by the next task (reload between tasks).
 """
 
 from __future__ import annotations
@@ -126,7 +129,7 @@ class TaskQueue(Node):
 
     __slots__ = (
         "factory", "policy", "keep_alive", "_pending", "_inbox", "_current", "_machine", "_attempts",
-        "_records", "_paused", "_aborted", "_started", "_scope", "_rtime", "_failures",
+        "_records", "_paused", "_aborted", "_started", "_scope", "_rtime", "_failures", "_snap",
     )
     kind = "queue"
 
@@ -155,6 +158,7 @@ class TaskQueue(Node):
         self._started: float | None = None
         self._scope: Blackboard | None = None
         self._rtime: Runtime | None = None
+        self._snap = self._make_snapshot()
 
     # -- commands (any thread; applied at the next tick boundary) ----------------------------
     def append(self, task: Task) -> None:
@@ -205,10 +209,16 @@ class TaskQueue(Node):
         return (self._machine,) if self._machine is not None else ()
 
     def snapshot(self) -> QueueSnapshot:
+        """The queue as of the end of its last tick (consistent even when read from another
+        thread while the runner ticks), with the number of commands still in the inbox."""
+        snap = self._snap
+        return QueueSnapshot(snap.current, snap.current_path, snap.pending, snap.records, snap.paused, snap.policy, len(self._inbox))
+
+    def _make_snapshot(self) -> QueueSnapshot:
         m = self._machine
         return QueueSnapshot(
             self._current, m.path if m is not None else None, tuple(self._pending), tuple(self._records),
-            self._paused, str(self.policy), len(self._inbox),
+            self._paused, str(self.policy), 0,
         )
 
     # -- node --------------------------------------------------------------------------------
@@ -294,6 +304,11 @@ class TaskQueue(Node):
         self._failures = 0
 
     def _update(self) -> str:
+        s = self._step()
+        self._snap = self._make_snapshot()  # one reference assignment: atomic for readers
+        return s
+
+    def _step(self) -> str:
         inbox = self._inbox
         while inbox:
             op, arg = inbox.popleft()
@@ -325,3 +340,4 @@ class TaskQueue(Node):
         if self._machine is not None:
             self._machine.halt()
             self._record(CANCELLED, False, "the run was stopped")
+        self._snap = self._make_snapshot()

@@ -4,7 +4,9 @@
 test can assert not only statuses but *which* skill was initialised, updated and terminated,
 with which outcome, in which order (halting deepest first, terminate exactly once).
 :func:`tick` runs a tree for a number of ticks on a fresh :class:`engine.runner.Runner` and
-returns the status of each tick.
+returns the status of each tick. :func:`stub` substitutes scripted leaves for named skills in a
+built tree (BehaviorTree.CPP's substitution rules, without the JSON), so a mission that drives
+the robot can be tested on the dry backend: ``stub(root, {"navigate": ["running", "succeeded"]})``.
 """
 
 from __future__ import annotations
@@ -58,6 +60,46 @@ def probe(
     Probe.success_outcomes = success_outcomes
     Probe.__name__ = Probe.__qualname__ = f"Probe_{name}"
     return SkillNode(Probe, name=name)
+
+
+def stub(root: Node, scripts: dict[str, Sequence[str]]) -> list[str]:
+    """Replace every skill named in ``scripts`` by a scripted leaf with the same outcomes.
+
+    Call before the tree runs. The stub ignores the parameters, needs no robot part, and returns
+    its script one status per tick (across activations), then repeats the last status. Returns
+    the paths (names, before set-up) of the nodes replaced.
+    """
+    replaced = []
+    for node in root.walk():
+        if isinstance(node, SkillNode) and node.skill_cls.name in scripts:
+            script = list(scripts[node.skill_cls.name])
+            bad = [x for x in script if x != "running" and x not in node.outcomes]
+            if bad:
+                raise ValueError(f"stub for {node.skill_cls.name!r}: {bad} are not among its outcomes {list(node.outcomes)}")
+            original = node.skill_cls
+
+            class Stub(Skill):
+                def __init__(self, params: Any, ctx: Any, _script: list[str] = script) -> None:
+                    super().__init__(params, ctx)
+                    self.script = _script
+                    self.i = 0
+
+                def update(self) -> str:
+                    s = self.script[min(self.i, len(self.script) - 1)]
+                    self.i += 1
+                    return s
+
+            Stub.name = original.name
+            Stub.outcomes = original.outcomes
+            Stub.success_outcomes = original.success_outcomes
+            Stub.outputs = {}
+            Stub.__qualname__ = Stub.__name__ = f"Stub_{original.name}"
+            node.skill_cls = Stub
+            node.raw_params = {}
+            node._dynamic = False  # noqa: SLF001 - the stub takes no parameters
+            node.params = None
+            replaced.append(node.path)
+    return replaced
 
 
 def tick(root: Node, n: int, **runner_options: Any) -> list[str]:

@@ -42,7 +42,9 @@ is joined in front of every line at the end of the tick.
 When tracing is off the engine holds :data:`NULL_TRACER`, whose ``enabled`` is ``False``; nodes
 test one bound attribute and skip the call entirely.
 
-:func:`read_trace` reads a trace back, tolerating a torn last line (a crash mid-write).
+:func:`read_trace` reads a trace back, tolerating a torn last line (a crash mid-write);
+:func:`active_by_tick` replays it into the set of active (entered, not yet exited) node paths
+at the end of each tick - what the live view showed, recovered after the fact.
 """
 
 from __future__ import annotations
@@ -221,3 +223,20 @@ def iter_trace(path: str | os.PathLike[str]) -> Iterator[dict[str, Any]]:
 def read_trace(path: str | os.PathLike[str]) -> list[dict[str, Any]]:
     """All events of a trace file (see :func:`iter_trace`)."""
     return list(iter_trace(path))
+
+
+def active_by_tick(events: list[dict[str, Any]]) -> dict[int, list[str]]:
+    """Replay ``enter``/``exit``/``halt`` events: the paths active at the end of each tick that
+    has events, in order of entry, deepest included (``mission``, ``mission/fetch``, ...)."""
+    active: dict[str, None] = {}
+    out: dict[int, list[str]] = {}
+    for ev in events:
+        kind = ev.get("event")
+        if kind == "enter":
+            active[ev["path"]] = None
+        elif kind in ("exit", "halt"):
+            active.pop(ev["path"], None)
+        else:
+            continue
+        out[ev["tick"]] = list(active)
+    return out

@@ -126,7 +126,8 @@ def test_dollar_references_are_resolved_at_each_state_entry(tmp_path):
     assert run.run().outcome == SUCCEEDED
     assert seen == [("cola", ["kitchen", "$literal"]), ("milk", ["kitchen"])]
     bb_events = [(e["path"], e["key"], e["value"]) for e in read_trace(tmp_path / "t.jsonl") if e["event"] == "bb"]
-    assert bb_events == [("m", "obj", "cola"), ("m", "obj", "milk")]
+    # the run's inputs first (written before the run), then each write with its scope's path
+    assert bb_events == [("", "room", "kitchen"), ("m", "obj", "cola"), ("m", "obj", "milk")]
 
 
 def test_a_reference_to_an_unset_key_names_the_state_and_key():

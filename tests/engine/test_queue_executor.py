@@ -212,3 +212,17 @@ def test_bad_policies_are_refused(text):
         return
     with pytest.raises(HomebotError):
         parse_policy(text)
+
+
+def test_snapshot_is_published_per_tick_for_other_threads():
+    f = Factory({"a": ["running", "succeeded"], "b": ["succeeded"]})
+    q = TaskQueue(f, [T("a", 1), T("b", 2)])
+    runner = Runner(q)
+    assert q.snapshot().inbox == 2 and q.snapshot().pending == ()
+    runner.step()
+    snap = q.snapshot()
+    assert snap.current.id == "t1" and [t.id for t in snap.pending] == ["t2"] and snap.current_path == "queue/t1/a"
+    q.append(T("b", 3))
+    assert q.snapshot().inbox == 1 and len(q.snapshot().pending) == 1  # applied at the next tick
+    runner.step()
+    assert [r.task.id for r in q.snapshot().records] == ["t1", "t2", "t3"]

@@ -218,3 +218,37 @@ def test_say_with_speech_waits_for_the_utterance_and_cancels_when_halted():
     b2.n = -100
     r2 = Runner(SkillNode("say", {"text": "long speech"}), backend=b2, max_ticks=2).run()
     assert r2.reason == "max_ticks" and b2.robot.speech.handles[0][1].cancelled
+
+
+def test_stubbed_skills_run_a_robot_mission_on_no_robot():
+    from engine.testing import stub
+
+    class Navigate(Skill):
+        name = "navigate_fake"
+        requires = ("base",)
+        outcomes = (SUCCEEDED, "no_valid_path")
+
+        def update(self) -> str:
+            raise AssertionError("the real skill must not run")
+
+    m = StateMachine("m", [State(SkillNode(Navigate, name="go"), {SUCCEEDED: "succeeded", "no_valid_path": "failed"})])
+    assert stub(m, {"navigate_fake": ["running", "no_valid_path"]}) == ["go"]
+    r = Runner(m, backend=DryBackend()).run()
+    assert (r.outcome, r.ticks) == (FAILED, 2)
+    with pytest.raises(ValueError, match="not among its outcomes"):
+        stub(StateMachine("n", [State(SkillNode(Navigate, name="go"), {"no_valid_path": "failed"})]), {"navigate_fake": ["timeout"]})
+
+
+def test_ctrl_c_inside_a_tick_halts_the_tree_and_ends_the_trace(tmp_path):
+    j = []
+
+    class Interrupt(Skill):
+        def update(self) -> str:
+            raise KeyboardInterrupt
+
+    tree = Parallel("p", [probe("busy", ["running"], j), SkillNode(Interrupt, name="ctrl_c")])
+    runner = Runner(tree, tracer=Tracer(tmp_path / "t.jsonl"))
+    with pytest.raises(KeyboardInterrupt):
+        runner.run()
+    assert j[-1] == ("busy", "terminate:halted")
+    assert read_trace(tmp_path / "t.jsonl")[-1] == {"v": 1, "tick": 0, "t": 0.0, "path": "", "event": "end", "status": HALTED, "reason": "interrupted"}

@@ -162,3 +162,15 @@ def test_tracer_to_an_open_stream_and_close_is_idempotent(tmp_path):
         '{"v":1,"tick":3,"t":0.15,"path":"a/b","event":"exit","status":"succeeded"}\n'
         '{"v":1,"tick":3,"t":0.15,"path":"a","event":"log","message":"hi"}\n'
     )
+
+
+def test_active_by_tick_replays_what_was_running(tmp_path):
+    from engine.bt import Sequence
+    from engine.node import SkillNode
+    from engine.runner import Runner
+    from engine.trace import active_by_tick
+
+    tree = Sequence("root", [SkillNode("counter", {"ticks": 2}, name="a"), SkillNode("succeed", name="b")])
+    Runner(tree, tracer=Tracer(tmp_path / "t.jsonl")).run()
+    replay = active_by_tick(read_trace(tmp_path / "t.jsonl"))
+    assert replay == {0: ["root", "root/a"], 2: []}
