@@ -194,7 +194,7 @@ class SimBackend:
         if self.record_dir is not None:
             self._write_videos()
         self.world.close()
-        with contextlib.suppress(Exception):
+        with contextlib.suppress(Exception), quiet_stdout():
             self.pc.disconnect()
 
 
