@@ -14,13 +14,14 @@ Modes (Paper 5.1):
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
 
 from skills.navigation.astar import GridAStar, PlanResult
 from skills.navigation.costmap import Costmap
-from skills.navigation.grid import GoalError, OccupancyGrid
+from skills.navigation.grid import GoalError, OccupancyGrid, nearest_free
 from skills.navigation.hierarchical import HierarchicalPlanner
 from skills.navigation.smoothing import SpeedProfile, smooth, speed_profile
 
@@ -68,10 +69,22 @@ class NavPlanner:
         g = OccupancyGrid(data, self.grid.resolution, self.grid.origin, self.grid.occupied_thresh, self.grid.free_thresh)
         return NavPlanner(g, self.costmap.radius, self.v_max, self.a_max, self.comfort, self.mode)
 
+    def _start_cell(self, start: tuple[float, float]) -> tuple[int, int]:
+        """The start cell; a robot that swerved into the inflation zone (free in the raw map but
+        too close to a wall by the footprint margin) starts from the nearest traversable cell."""
+        try:
+            return self.grid.check_point(*start, what="start", free=self.costmap.traversable)
+        except GoalError:
+            r, c = self.grid.check_point(*start, what="start")
+            near = nearest_free(self.costmap.traversable, r, c)
+            if near is None or math.hypot(near[0] - r, near[1] - c) * self.grid.resolution > 0.3:
+                raise
+            return near
+
     def plan(self, start: tuple[float, float], goal: tuple[float, float]) -> NavPath:
         """Plan between two world points; :class:`GoalError` when either cannot be used or no
         path exists."""
-        s = self.grid.check_point(*start, what="start", free=self.costmap.traversable)
+        s = self._start_cell(start)
         g = self.grid.check_point(*goal, what="goal", free=self.costmap.traversable)
         res: PlanResult | None = self._search.plan(s, g)
         if res is None:

@@ -1,0 +1,84 @@
+"""Occupancy mapping from lidar scans: log-odds ray casting (Thrun, Burgard, Fox, ch. 9).
+
+Every beam marks the cells it passes through as more likely free and the cell it ends in as more
+likely occupied; a beam that returns nothing (``inf``) clears up to ``max_range`` and marks
+nothing. All beams of a scan are cast at once: each beam is sampled every half cell along its
+length (a beams x samples array), the sampled cells of the scan are made unique so a cell is
+updated at most once per scan, and the updates are added with ``np.add.at``. Log-odds are
+clamped so a cell can change its mind when a door opens or a chair moves.
+
+This is mapping with known poses: the scans come with the pose the base reports. It is not SLAM.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from skills.navigation.grid import FREE, OCCUPIED, UNKNOWN, OccupancyGrid
+
+
+class LogOddsMapper:
+    """A log-odds grid over a fixed world rectangle."""
+
+    def __init__(self, xmin: float, ymin: float, xmax: float, ymax: float, resolution: float = 0.05,
+                 l_occ: float = 0.85, l_free: float = -0.4, clamp: float = 5.0, max_range: float = 8.0) -> None:
+        self.resolution = resolution
+        self.origin = (xmin, ymin, 0.0)
+        w = int(math.ceil((xmax - xmin) / resolution))
+        h = int(math.ceil((ymax - ymin) / resolution))
+        self.logodds = np.zeros((h, w), dtype=np.float32)
+        self.l_occ, self.l_free, self.clamp, self.max_range = l_occ, l_free, clamp, max_range
+        self.scans = 0
+
+    def integrate(self, ranges: np.ndarray, angles: np.ndarray, sensor_pose: tuple[float, float, float]) -> None:
+        """Add one scan taken from ``sensor_pose`` = (x, y, yaw) of the sensor in the world."""
+        r = np.asarray(ranges, dtype=float)
+        a = np.asarray(angles, dtype=float) + sensor_pose[2]
+        hit = np.isfinite(r) & (r < self.max_range)
+        length = np.where(hit, r, self.max_range)
+        length = np.where(np.isfinite(length), length, self.max_range)
+        step = 0.5 * self.resolution
+        n = np.ceil(length / step).astype(int)
+        m = int(n.max()) if n.size else 0
+        if m == 0:
+            return
+        t = np.arange(m) * step
+        valid = t[None, :] < (length[:, None] - 0.5 * self.resolution)
+        xs = sensor_pose[0] + np.cos(a)[:, None] * t[None, :]
+        ys = sensor_pose[1] + np.sin(a)[:, None] * t[None, :]
+        h, w = self.logodds.shape
+        ox, oy, _ = self.origin
+        cols = np.floor((xs - ox) / self.resolution).astype(int)
+        rows = np.floor((ys - oy) / self.resolution).astype(int)
+        inside = valid & (rows >= 0) & (rows < h) & (cols >= 0) & (cols < w)
+        free_idx = np.unique(rows[inside] * w + cols[inside])
+        ex = sensor_pose[0] + np.cos(a[hit]) * r[hit]
+        ey = sensor_pose[1] + np.sin(a[hit]) * r[hit]
+        hc = np.floor((ex - ox) / self.resolution).astype(int)
+        hr = np.floor((ey - oy) / self.resolution).astype(int)
+        ok = (hr >= 0) & (hr < h) & (hc >= 0) & (hc < w)
+        hit_idx = np.unique(hr[ok] * w + hc[ok])
+        free_idx = np.setdiff1d(free_idx, hit_idx, assume_unique=True)
+        flat = self.logodds.ravel()
+        flat[free_idx] += self.l_free
+        flat[hit_idx] += self.l_occ
+        np.clip(flat, -self.clamp, self.clamp, out=flat)
+        self.scans += 1
+
+    def grid(self, occ_threshold: float = 0.5, free_threshold: float = -0.5) -> OccupancyGrid:
+        """The trinary occupancy grid: occupied above, free below the thresholds, else unknown."""
+        data = np.full(self.logodds.shape, UNKNOWN, dtype=np.int8)
+        data[self.logodds < free_threshold] = FREE
+        data[self.logodds > occ_threshold] = OCCUPIED
+        return OccupancyGrid(data, self.resolution, self.origin)
+
+
+def frontiers(grid: OccupancyGrid, reachable: np.ndarray) -> np.ndarray:
+    """Reachable free cells next to unknown space (Yamauchi 1997), as an N x 2 (row, col) array."""
+    from scipy import ndimage
+
+    unknown = grid.data == UNKNOWN
+    near_unknown = ndimage.binary_dilation(unknown, structure=np.ones((3, 3), bool))
+    return np.argwhere(reachable & near_unknown)

@@ -1,0 +1,221 @@
+"""The tick-driven navigation loop the skills run: localise, plan, follow, re-plan, recover.
+
+One :class:`Navigator` drives one robot on one map. ``start(goal)`` plans; each ``tick(now)``
+reads the odometry and the lidar, updates the particle filter (or takes the base's pose when
+``localisation="exact"``, the named option for tests of other parts), runs the path follower and
+commands the base. It never blocks and reads time only from the ``now`` it is given.
+
+Outcomes: ``succeeded``, ``no_valid_path``, ``goal_occupied``, ``timeout``, ``localisation_lost``,
+``blocked`` (re-planning and recovery exhausted).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from engine.errors import HomebotError
+from skills.navigation.controller import FollowerConfig, PathFollower
+from skills.navigation.grid import GoalError, OccupancyGrid
+from skills.navigation.limits import BaseLimits
+from skills.navigation.mcl import MonteCarloLocalizer
+from skills.navigation.planner import NavPath, NavPlanner
+
+RUNNING = "running"
+OUTCOMES = ("succeeded", "no_valid_path", "goal_occupied", "timeout", "localisation_lost", "blocked")
+
+
+def _pose_tuple(p) -> tuple[float, float, float]:
+    return float(p.x), float(p.y), float(p.yaw)
+
+
+def sensor_offset(robot) -> tuple[float, float, float]:
+    """The lidar's mount in the base frame (x, y, yaw), from one scan's frame relative to the base.
+
+    The mount is fixed, so this is a one-off calibration, not a pose source: localisation still
+    comes from the particle filter."""
+    scan = robot.lidar.scan()
+    base = robot.base.pose
+    m = np.asarray(scan.pose, dtype=float)
+    sx, sy = m[0, 3], m[1, 3]
+    syaw = math.atan2(m[1, 0], m[0, 0])
+    c, s = math.cos(base.yaw), math.sin(base.yaw)
+    dx, dy = sx - base.x, sy - base.y
+    return c * dx + s * dy, -s * dx + c * dy, (syaw - base.yaw + math.pi) % (2 * math.pi) - math.pi
+
+
+@dataclass
+class NavStats:
+    """What a run did: for tests, traces and the benchmark."""
+
+    replans: int = 0
+    recoveries: int = 0
+    loc_errors: list[float] = field(default_factory=list)
+    longest_stop: float = 0.0
+    min_clearance: float = math.inf
+    message: str = ""
+
+
+class Navigator:
+    def __init__(self, robot, grid: OccupancyGrid, limits: BaseLimits, localisation: str = "mcl",
+                 mode: str = "visibility", seed: int = 0, planner: NavPlanner | None = None,
+                 position_tolerance: float = 0.03, yaw_tolerance: float = math.radians(3.0),
+                 timeout: float = 120.0, record_truth: bool = False) -> None:
+        if localisation not in ("mcl", "exact"):
+            raise HomebotError(f"unknown localisation {localisation!r}", hint="use 'mcl' (default) or 'exact'")
+        self.robot = robot
+        self.grid = grid
+        self.lim = limits
+        self.localisation = localisation
+        self.planner = planner or NavPlanner(grid, limits.radius + 0.02, limits.max_linear_speed,
+                                             limits.max_linear_acceleration, mode=mode)
+        self.timeout = timeout
+        self.pos_tol, self.yaw_tol = position_tolerance, yaw_tolerance
+        self.record_truth = record_truth
+        self.stats = NavStats()
+        self.mcl: MonteCarloLocalizer | None = None
+        self._seed = seed
+        self._offset: tuple[float, float, float] | None = None
+        self.follower: PathFollower | None = None
+        self.path: NavPath | None = None
+        self._goal: tuple[float, float, float] | None = None
+        self._t0 = 0.0
+        self._last = None
+        self._recover_until: float | None = None
+        self._settle = 0
+        self._dist_occ: np.ndarray | None = None
+
+    # -- pose --------------------------------------------------------------------------------
+    def localise(self, scan=None) -> tuple[float, float, float]:
+        """The pose estimate now (MCL, or the base's pose with ``localisation="exact"``)."""
+        base = self.robot.base
+        if self.localisation == "exact":
+            return _pose_tuple(base.pose)
+        if self._offset is None:
+            self._offset = sensor_offset(self.robot)
+        if self.mcl is None:
+            self.mcl = MonteCarloLocalizer(self.grid, seed=self._seed)
+            # Initial pose: the start pose the world gives (AMCL's initial_pose), with doubt.
+            self.mcl.initialise(_pose_tuple(base.pose), std_xy=0.05, std_yaw=0.05)
+            self._odom_origin = None
+        self.mcl.predict(_pose_tuple(base.odometry))
+        scan = scan if scan is not None else self.robot.lidar.scan()
+        self.mcl.update(scan.ranges, scan.angles, self._offset)
+        e = self.mcl.estimate()
+        if self.record_truth:
+            t = base.pose
+            self.stats.loc_errors.append(math.hypot(e.x - t.x, e.y - t.y))
+        return e.x, e.y, e.yaw
+
+    def _points(self, scan, pose) -> np.ndarray:
+        pts = scan.points() if hasattr(scan, "points") else np.zeros((0, 2))
+        if self._offset is None:
+            self._offset = sensor_offset(self.robot) if self.localisation == "exact" else (0.0, 0.0, 0.0)
+        ox, oy, oyaw = self._offset
+        c0, s0 = math.cos(oyaw), math.sin(oyaw)
+        bx = ox + c0 * pts[:, 0] - s0 * pts[:, 1]
+        by = oy + s0 * pts[:, 0] + c0 * pts[:, 1]
+        x, y, yaw = pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        return np.column_stack([x + c * bx - s * by, y + s * bx + c * by])
+
+    # -- run ---------------------------------------------------------------------------------
+    def start(self, goal: tuple[float, float, float], now: float) -> str:
+        """Plan to ``goal`` (x, y, yaw in radians); returns RUNNING or a failure outcome."""
+        self._goal = goal
+        self._t0 = now
+        self._last = now
+        pose = self.localise()
+        return self._plan(pose, now)
+
+    def _plan(self, pose, now: float, planner: NavPlanner | None = None) -> str:
+        planner = planner or self.planner
+        try:
+            self.path = planner.plan((pose[0], pose[1]), (self._goal[0], self._goal[1]))
+        except GoalError as exc:
+            self.stats.message = exc.render()
+            if exc.reference == "nav-goal-occupied" and "goal" in exc.message:
+                return "goal_occupied"
+            return "no_valid_path"
+        if self._dist_occ is None:
+            from scipy import ndimage
+
+            self._dist_occ = ndimage.distance_transform_edt(self.grid.data < 50) * self.grid.resolution
+        self.follower = PathFollower(self.path.profile, self._goal[2], self.lim, self._dist_occ,
+                                     self.grid, FollowerConfig(goal_tolerance=self.pos_tol * 0.6,
+                                                               yaw_tolerance=self.yaw_tol * 0.6))
+        return RUNNING
+
+    def tick(self, now: float) -> str:
+        """One control cycle; returns RUNNING or an outcome (the base is stopped on an outcome)."""
+        assert self._goal is not None, "start() first"
+        dt = max(1e-3, now - (self._last if self._last is not None else now))
+        self._last = now
+        scan = self.robot.lidar.scan()
+        pose = self.localise(scan)
+        if self.mcl is not None:
+            e = self.mcl.estimate()
+            if e.std_xy > 0.4 or e.std_yaw > 0.6:
+                return self._finish("localisation_lost", f"particle spread {e.std_xy:.2f} m / {e.std_yaw:.2f} rad")
+        if now - self._t0 > self.timeout:
+            return self._finish("timeout", f"not there after {self.timeout:.0f} s")
+        if self._recover_until is not None:
+            if now < self._recover_until:
+                return RUNNING
+            self._recover_until = None
+            out = self._plan(pose, now)
+            if out != RUNNING:
+                return self._finish(out, self.stats.message)
+        pts = self._points(scan, pose)
+        fl = self.follower
+        vx, vy, wz = fl.step(now, pose, pts, dt)
+        self.stats.longest_stop = max(self.stats.longest_stop, fl.state.longest_stop)
+        self.stats.min_clearance = min(self.stats.min_clearance, fl.state.min_clearance)
+        st = fl.state.status
+        if st == "arrived":
+            return self._finish("succeeded", "")
+        if st == "blocked":
+            return self._replan_around(pts, pose, now)
+        if st == "stuck":
+            return self._recover(now)
+        self.robot.base.command_velocity(vx, vy, wz)
+        return RUNNING
+
+    def _replan_around(self, pts: np.ndarray, pose, now: float) -> str:
+        self.stats.replans += 1
+        if self.stats.replans > 4:
+            return self._finish("blocked", "the way stayed blocked after 4 re-plans")
+        self.robot.base.command_velocity(0.0, 0.0, 0.0)
+        near = pts[np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1]) < 2.0] if len(pts) else pts
+        r, c = self.grid.world_to_cell(near[:, 0], near[:, 1]) if len(near) else (np.zeros(0, int), np.zeros(0, int))
+        h, w = self.grid.shape
+        ok = (r >= 0) & (r < h) & (c >= 0) & (c < w)
+        mask = np.zeros(self.grid.shape, dtype=bool)
+        mask[r[ok], c[ok]] = True
+        out = self._plan(pose, now, self.planner.set_obstacles(mask))
+        return out if out == RUNNING else self._finish(out, self.stats.message)
+
+    def _recover(self, now: float) -> str:
+        """Back off for a second (rotate a little) and plan again."""
+        self.stats.recoveries += 1
+        if self.stats.recoveries > 3:
+            return self._finish("blocked", "stuck after 3 recoveries")
+        self.robot.base.command_velocity(-0.1, 0.0, 0.3)
+        self._recover_until = now + 1.5
+        return RUNNING
+
+    def _finish(self, outcome: str, message: str) -> str:
+        self.stats.message = message
+        self.halt()
+        return outcome
+
+    def halt(self) -> None:
+        try:
+            self.robot.base.command_velocity(0.0, 0.0, 0.0)
+        finally:
+            try:
+                self.robot.base.stop()
+            except Exception:  # noqa: BLE001 - a backend without stop(): the zero twist holds it
+                pass
