@@ -287,7 +287,8 @@ class SkillNode(Node):
     exception raised inside the skill is re-raised as a :class:`SkillError` with the node path
     (``error in state fetch/approach: ...``); :class:`engine.errors.NotAvailable` (a missing
     robot part) instead ends the skill with ``failed`` and an ``error`` trace line, as does a
-    ``requires`` part the robot lacks.
+    ``requires`` part the robot lacks (checked on entry; the skill is then neither
+    initialised nor terminated, so its cleanup never sees a half-started action).
     """
 
     __slots__ = ("skill_cls", "raw_params", "params", "_dynamic", "skill", "ctx", "_outset", "_pending_fail")
@@ -338,55 +339,80 @@ class SkillNode(Node):
         if self.rt.log_sink is not None:  # type: ignore[union-attr]
             self.rt.log_sink(self.path, message)  # type: ignore[union-attr]
 
-    def _enter(self) -> None:
+    # The leaf is where nearly all ticks happen, so SkillNode implements ``tick`` itself, with the
+    # same lifecycle as Node.tick but no hook calls in between (the benchmark's hot path); the
+    # rare paths (parameter resolution, missing parts, errors) live in helper methods.
+    def tick(self) -> str:
+        """Tick the skill: initialise on entry, update, terminate on an outcome."""
+        tw = self._tw
         skill = self.skill
-        if self._dynamic:
-            skill.params = self.params = self._validate(resolve_refs(self.raw_params, self.ctx.blackboard.scope, self.path))  # type: ignore[union-attr]
-        self._pending_fail = None
-        if self.skill_cls.requires:
-            why = self._missing_part()
-            if why is not None:
-                self._pending_fail = why
-                return
+        if self.status != RUNNING:
+            if tw is not None:
+                tw(self._f_enter)
+            self.status = RUNNING
+            self._pending_fail = None
+            if self._dynamic or self.skill_cls.requires:
+                self._prepare()
+            if self._pending_fail is None:
+                try:
+                    skill.initialise()  # type: ignore[union-attr]
+                except Exception as exc:  # noqa: BLE001 - re-raised with the state path
+                    self._raised(exc, "initialise")
+        if self._pending_fail is not None:  # never initialised: no update, no terminate
+            s = self.status = self._fail_now()
+            if tw is not None:
+                tw(self._f_exit.get(s) or self._exit_fragment(s))
+            return s
         try:
-            skill.initialise()  # type: ignore[union-attr]
-        except NotAvailable as exc:
-            self._pending_fail = exc.message
-        except HomebotError as exc:
-            raise SkillError(f"error in state {self.path}: {exc.message}", hint=exc.hint) from exc
-        except Exception as exc:
-            raise SkillError(f"error in state {self.path}: {type(exc).__name__}: {exc}", hint="a bug in the skill's initialise()") from exc
-
-    def _update(self) -> str:
-        if self._pending_fail is not None:
-            self._fail_with(self._pending_fail)
-            return FAILED if FAILED in self._outset else self.outcomes[-1]
-        try:
-            s = self.skill.update()  # type: ignore[union-attr]
-        except NotAvailable as exc:
-            self._fail_with(exc.message)
-            return FAILED if FAILED in self._outset else self.outcomes[-1]
-        except HomebotError as exc:
-            raise SkillError(f"error in state {self.path}: {exc.message}", hint=exc.hint) from exc
-        except Exception as exc:
-            raise SkillError(f"error in state {self.path}: {type(exc).__name__}: {exc}", hint="a bug in the skill's update()") from exc
-        if s != RUNNING and s not in self._outset:
-            raise SkillError(
-                f"skill {self.skill_cls.name!r} in state {self.path!r} returned {s!r}, not one of its outcomes {list(self.outcomes)}",
-                hint="declare the outcome in the skill's `outcomes`",
-            )
+            s = skill.update()  # type: ignore[union-attr]
+        except Exception as exc:  # noqa: BLE001 - re-raised with the state path
+            s = self._raised(exc, "update")
+        if s != RUNNING:
+            if s not in self._outset:
+                self._bad_outcome(s)
+            self.status = s
+            try:
+                skill.terminate(s)  # type: ignore[union-attr]
+            except Exception as exc:  # noqa: BLE001
+                self._raised(exc, "terminate")
+            if tw is not None:
+                tw(self._f_exit.get(s) or self._exit_fragment(s))
         return s
 
-    def _finish(self, outcome: str) -> None:
-        self._terminate(outcome)
+    def _prepare(self) -> None:
+        if self._dynamic:
+            self.skill.params = self.params = self._validate(resolve_refs(self.raw_params, self.ctx.blackboard.scope, self.path))  # type: ignore[union-attr]
+        if self.skill_cls.requires:
+            self._pending_fail = self._missing_part()
+
+    def _fail_now(self) -> str:
+        self._fail_with(self._pending_fail)  # type: ignore[arg-type]
+        self._pending_fail = None
+        return FAILED if FAILED in self._outset else self.outcomes[-1]
+
+    def _raised(self, exc: Exception, where: str) -> str:
+        """A skill raised: NotAvailable ends it ``failed``; anything else names the state."""
+        if isinstance(exc, NotAvailable) and where != "terminate":
+            if where == "initialise":
+                self._pending_fail = exc.message
+                return RUNNING
+            self._fail_with(exc.message)
+            return FAILED if FAILED in self._outset else self.outcomes[-1]
+        suffix = "" if where == "update" else f" ({where})"
+        if isinstance(exc, HomebotError):
+            raise SkillError(f"error in state {self.path}{suffix}: {exc.message}", hint=exc.hint) from exc
+        raise SkillError(
+            f"error in state {self.path}{suffix}: {type(exc).__name__}: {exc}", hint=f"a bug in the skill's {where}()"
+        ) from exc
+
+    def _bad_outcome(self, s: str) -> None:
+        raise SkillError(
+            f"skill {self.skill_cls.name!r} in state {self.path!r} returned {s!r}, not one of its outcomes {list(self.outcomes)}",
+            hint="declare the outcome in the skill's `outcomes`",
+        )
 
     def _halt(self) -> None:
-        self._terminate(HALTED)
-
-    def _terminate(self, outcome: str) -> None:
         try:
-            self.skill.terminate(outcome)  # type: ignore[union-attr]
-        except HomebotError as exc:
-            raise SkillError(f"error in state {self.path} (terminate): {exc.message}", hint=exc.hint) from exc
-        except Exception as exc:
-            raise SkillError(f"error in state {self.path} (terminate): {type(exc).__name__}: {exc}", hint="a bug in the skill's terminate()") from exc
+            self.skill.terminate(HALTED)  # type: ignore[union-attr]
+        except Exception as exc:  # noqa: BLE001
+            self._raised(exc, "terminate")

@@ -252,3 +252,31 @@ def test_ctrl_c_inside_a_tick_halts_the_tree_and_ends_the_trace(tmp_path):
         runner.run()
     assert j[-1] == ("busy", "terminate:halted")
     assert read_trace(tmp_path / "t.jsonl")[-1] == {"v": 1, "tick": 0, "t": 0.0, "path": "", "event": "end", "status": HALTED, "reason": "interrupted"}
+
+
+def test_a_skill_that_cannot_start_is_neither_initialised_nor_terminated():
+    calls = []
+
+    class Grip(Skill):
+        requires = ("gripper",)
+
+        def initialise(self):
+            calls.append("initialise")
+
+        def update(self):
+            calls.append("update")
+            return SUCCEEDED
+
+        def terminate(self, outcome):
+            calls.append(f"terminate:{outcome}")
+
+    class NoHead(Skill):
+        def initialise(self):
+            raise NotAvailable("robot 'msr1' has no head")
+
+        def terminate(self, outcome):
+            calls.append(f"terminate:{outcome}")
+
+    assert Runner(SkillNode(Grip, name="grip")).run().outcome == FAILED
+    assert Runner(SkillNode(NoHead, name="look")).run().outcome == FAILED
+    assert calls == []
