@@ -37,7 +37,6 @@ gpsr:            # RoboCupAtHome/CommandGenerator, 2024-2026
   color: [blue, yellow, black, white, red, orange, gray]
   clothe: [t shirt, shirt, blouse, sweater, coat, jacket]
   clothes_plur: [t shirts, shirts, blouses, sweaters, coats, jackets]
-  polite: [please, could you, could you please, robot please, can you, can you please]
 
 gpsrcmdgen:      # kyordhel/GPSRCmdGen, 2016-2019 (the 2018 Montreal competition of the paper)
   polite: [please, could you, robot please, could you please]

@@ -23,6 +23,7 @@ from typing import Any
 from lark import Lark, Token, Tree
 from lark.exceptions import UnexpectedInput
 from lark.lexer import Lexer
+from lark.parsers.lalr_analysis import Shift
 
 from engine.language import kinds
 from engine.language.arena import Arena
@@ -35,6 +36,7 @@ class Slot:
 
     cls: str
     value: str
+    rule: str = ""  # the slot rule that matched, when it is a union (``place``: loc or room)
 
 
 class NoPhrase(Exception):
@@ -87,6 +89,26 @@ def _generated_rules(lexicon: Lexicon, classes: set[str], unions: set[str]) -> s
     return "\n".join(lines) + "\n"
 
 
+def _first_viable(parser_state: Any, accepts: dict, options: list[tuple[str, str, int]]) -> tuple[str, str, int] | None:
+    """The longest phrase reading the parser really takes here.
+
+    A shift is certain; a reduce may come from LALR's merged lookaheads ("white shirt" as an
+    object right after "wearing a", where only a colour fits), so it is tried on a copy first.
+    Only ambiguous positions pay for this.
+    """
+    for option in options:
+        action = accepts[option[0]][0]
+        if action is Shift:
+            return option
+        trial = parser_state.copy(deepcopy_values=False)
+        try:
+            trial.feed_token(Token(option[0], option[1]))
+        except UnexpectedInput:
+            continue
+        return option
+    return None
+
+
 def _make_lexer(holder: dict[str, Any]) -> type[Lexer]:
     class PhraseLexer(Lexer):
         """Longest acceptable phrase first; commas are dropped where the grammar has none."""
@@ -102,24 +124,28 @@ def _make_lexer(holder: dict[str, Any]) -> type[Lexer]:
             ws = words(text)
             lowered = [w for w, _ in ws]
             phrases: dict[str, tuple[str, ...]] = holder["phrases"]
-            max_words: int = holder["max_words"]
+            lengths_of: dict[str, tuple[int, ...]] = holder["lengths"]
             states = parser_state.parse_conf.states
             i, n = 0, len(ws)
             while i < n:
                 accepts = states[parser_state.state_stack[-1]]
                 found = None
                 known: tuple[str, ...] = ()
-                for length in range(min(max_words, n - i), 0, -1):
+                options: list[tuple[str, str, int]] = []
+                for length in lengths_of.get(lowered[i], ()):
+                    if length > n - i:
+                        continue
                     key = lowered[i] if length == 1 else " ".join(lowered[i:i + length])
                     types = phrases.get(key)
                     if types:
                         for t in types:
                             if t in accepts:
-                                found = (t, key, length)
-                                break
-                        if found:
-                            break
+                                options.append((t, key, length))
                         known = known or types
+                if len(options) == 1 and (options[0][0] != "COMMA" or accepts["COMMA"][0] is Shift):
+                    found = options[0]
+                elif options:
+                    found = _first_viable(parser_state, accepts, options)
                 if found is None:
                     if lowered[i] == ",":  # a comma the grammar does not use
                         i += 1
@@ -138,7 +164,7 @@ def _make_transformer(lexicon: Lexicon, kind_table: dict[str, kinds.Renames], cl
     canonical = lexicon.canonical
     signatures = lexicon.signatures
     alias_kind = {kinds.snake(k): k for k in kind_table}
-    silent = {c for c in classes if c.startswith("v_") or c == "polite"}  # structure, not meaning
+    silent = {c for c in classes if c.startswith(("v_", "pron_")) or c == "polite"}  # structure, not meaning
 
     class ClauseBuilder:
         """The meaning of a parse: a list of clauses ``{"kind", "args"}``, built while parsing."""
@@ -156,7 +182,7 @@ def _make_transformer(lexicon: Lexicon, kind_table: dict[str, kinds.Renames], cl
                 sig = signatures[tok.type]
                 for member in UNIONS[data]:
                     if member in sig:
-                        return Slot(member, canonical[(member, str(tok))])
+                        return Slot(member, canonical[(member, str(tok))], data)
             kind = alias_kind.get(data)
             if kind is not None:
                 renames = kind_table[kind]
@@ -165,11 +191,12 @@ def _make_transformer(lexicon: Lexicon, kind_table: dict[str, kinds.Renames], cl
                 follow: list[dict] = []
                 for child in children:
                     if type(child) is Slot:
-                        names = renames.get(child.cls)
-                        k = used.get(child.cls, 0)
+                        by = child.rule if child.rule in renames else child.cls
+                        names = renames.get(by)
+                        k = used.get(by, 0)
                         if names and k < len(names):
                             key = names[k]
-                            used[child.cls] = k + 1
+                            used[by] = k + 1
                         else:
                             key = SLOT_KEYS.get(child.cls, child.cls)
                         args[key] = child.value
@@ -232,7 +259,11 @@ def build(name: str, arena: Arena) -> Built:
         phrases[key] = mapped
     lexicon.phrases = phrases
     holder["phrases"] = phrases
-    holder["max_words"] = lexicon.max_words
+    lengths: dict[str, set[int]] = {}
+    for key in phrases:
+        parts = key.split(" ")
+        lengths.setdefault(parts[0], set()).add(len(parts))
+    holder["lengths"] = {w: tuple(sorted(ls, reverse=True)) for w, ls in lengths.items()}
     lexicon.keyword_terminals = {v: k for k, v in literal_terminal.items()}  # type: ignore[attr-defined]
     return Built(name, parser, lexicon, full, kinds.GRAMMARS[name])
 

@@ -58,7 +58,7 @@ class Context:
 
     def find_person(self, args: dict, where: str | None) -> None:
         keys = ("name", "gesture", "pose", "gender", "color", "clothes")
-        self.add("find_person", **{k: args[k] for k in keys if k in args}, where=where)
+        self.add("find_person", **{k: attribute(args[k]) for k in keys if k in args}, where=where)
         self.them = args.get("name") or THEM
 
     def back_and_say(self, info: str) -> None:
@@ -72,6 +72,13 @@ class Context:
         else:
             self.add("describe", person=person, info=info)
         return ANSWER
+
+
+def attribute(value: str) -> str:
+    """A person attribute without the noun: "waving person" -> "waving", "persons raising their
+    left arm" -> "raising their left arm"; what perception looks for, in one spelling."""
+    words = [w for w in value.split() if w not in ("person", "persons")]
+    return " ".join(words) or value
 
 
 def _where(args: dict, *keys: str) -> str | None:

@@ -109,7 +109,6 @@ def _find_in_room(c: Context, a: dict) -> None:
 def _find_three_in_room(c: Context, a: dict) -> None:
     c.go(a["room"])
     c.add("find_object", category=a["category"], count=3, where=a["room"])
-    c.it = "$them"
 
 
 @expands("tellThreePropObjOnPlcmt")

@@ -4,8 +4,9 @@ A clause is the meaning of one command form: ``{"kind": "goToLoc", "args": {"roo
 The grammar's ``-> alias`` is the kind in snake case (``go_to_loc``); the arguments are the slots
 the form filled, in order. A slot is named after its word class (``room``, ``object``,
 ``category``, ``gesture``...) unless the kind renames it here, which it must when one form has
-two slots of one class ("from the bed to the desk": ``from`` and ``to``). A class whose entry is a
-list renames its occurrences in order.
+two slots of one class ("from the bed to the desk": ``from`` and ``to``). A class (or a union slot
+rule such as ``place``, a location or a room) whose entry is a list renames its occurrences in
+order.
 """
 
 from __future__ import annotations
@@ -32,9 +33,9 @@ CURRENT: dict[str, Renames] = {
     "answerToGestPrsInRoom": {},
     "followNameFromBeacToRoom": {"loc": ["from"], "room": ["to"]},
     "followPrsAtLoc": {},
-    "guideNameFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
-    "guidePrsFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
-    "guideClothPrsFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
+    "guideNameFromBeacToBeac": {"loc": ["from"], "place": ["to"]},
+    "guidePrsFromBeacToBeac": {"loc": ["from"], "place": ["to"]},
+    "guideClothPrsFromBeacToBeac": {"loc": ["from"], "place": ["to"]},
     "bringMeObjFromPlcmt": {"plcmt": ["from"]},
     "greetClothDscInRm": {},
     "greetNameInRm": {},
@@ -51,8 +52,8 @@ CURRENT: dict[str, Renames] = {
     "talkInfo": {},
     "answerQuestion": {},
     "followPrs": {},
-    "followPrsToRoom": {"loc": ["to"], "room": ["to"]},
-    "guidePrsToBeacon": {"loc": ["to"], "room": ["to"]},
+    "followPrsToRoom": {"place": ["to"]},
+    "guidePrsToBeacon": {"place": ["to"]},
 }
 
 FOLLOW_UPS = frozenset({
@@ -61,7 +62,7 @@ FOLLOW_UPS = frozenset({
     "followPrsToRoom", "guidePrsToBeacon",
 })
 
-_TO = {"loc": ["to"], "room": ["to"]}
+_TO = {"place": ["to"]}
 GPSRCMDGEN: dict[str, Renames] = {
     "talkToGestPrsInRoom": {},
     "findPrsInRoomAndTalk": {},
@@ -92,10 +93,10 @@ GPSRCMDGEN: dict[str, Renames] = {
     "followNameFromBeacToRoom": {"loc": ["from"], "room": ["to"]},
     "meetNameAtBeacAndFollow": {},
     "goBeacMeetNameAndFollow": {},
-    "guideNameFromBeacToBeac": {"loc": ["from", "to"], "room": ["to"]},
-    "meetNameAtBeacAndGuide": {"loc": ["location", "to"], "room": ["to"]},
-    "goBeacMeetNameAndGuide": {"loc": ["location", "to"], "room": ["to"]},
-    "guideNameToBeacYouFindAt": {"loc": ["to", "location"], "room": ["to"]},
+    "guideNameFromBeacToBeac": {"loc": ["from"], "place": ["to"]},
+    "meetNameAtBeacAndGuide": _TO,
+    "goBeacMeetNameAndGuide": _TO,
+    "guideNameToBeacYouFindAt": _TO,
     "followNameIncomplete": {},
     "guideNameToBeacIncomplete": _TO,
     "meetNameGuideIncomplete": _TO,

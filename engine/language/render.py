@@ -6,7 +6,6 @@ from typing import Any
 
 from rich.console import Console
 from rich.markup import escape
-from rich.table import Table
 from rich.text import Text
 
 from engine.language.understand import Understanding
@@ -38,14 +37,12 @@ class Renderer:
             if u.grammar:
                 how += f" ({u.grammar})"
             c.print(Text.assemble(("✔ ", "green"), (u.sentence, "bold"), (f"  [{how}]", "dim")))
-            table = Table(show_header=True, header_style="bold", box=None, padding=(0, 2))
-            table.add_column("clauses")
-            table.add_column("tasks")
-            rows = max(len(u.clauses), len(u.steps))
-            for i in range(rows):
-                table.add_row(escape(clause_brief(u.clauses[i])) if i < len(u.clauses) else "",
-                              escape(f"{i + 1}. {task_brief(u.steps[i])}") if i < len(u.steps) else "")
-            c.print(table)
+            chain = Text("  clauses: ", style="bold")
+            chain.append(" > ".join(clause_brief(cl) for cl in u.clauses))
+            c.print(chain)
+            c.print(Text("  tasks:", style="bold"))
+            for i, step in enumerate(u.steps, 1):
+                c.print(Text(f"    {i}. {task_brief(step)}"))
         else:
             c.print(Text.assemble(("✘ ", "red"), (u.sentence, "bold")))
             if u.position is not None:

@@ -1,0 +1,59 @@
+"""Thousands of generated sentences, from the specification's templates, over two arenas.
+
+The generator (``sentence_gen.py``) builds each sentence and its expected clause chain without
+the parser; every sentence must parse with the current-generation grammar into exactly that
+chain of kinds and arguments, and expand into tasks.
+"""
+
+from __future__ import annotations
+
+from collections import Counter
+
+import pytest
+from sentence_gen import OBJECTS, PEOPLE, Generator
+
+N = 2500
+
+
+@pytest.mark.parametrize("arena_name", ["apartment", "eindhoven2024"])
+def test_generated_sentences_parse_into_their_clause_chain(arena_name, arenas):
+    from engine.language import FrontEnd
+
+    fe = FrontEnd(arenas[arena_name], use_fallback=False)
+    gen = Generator(arenas[arena_name], seed=2024)
+    kinds_seen: Counter[str] = Counter()
+    chains: set[tuple[str, ...]] = set()
+    for _ in range(N):
+        sample = gen.sample()
+        u = fe.understand(sample.sentence)
+        assert u.ok, (sample.sentence, u.as_json())
+        assert (u.method, u.grammar) == ("grammar", "gpsr"), sample.sentence
+        assert u.clauses == sample.clauses, sample.sentence
+        assert u.steps, sample.sentence
+        kinds_seen.update(c["kind"] for c in u.clauses)
+        chains.add(tuple(c["kind"] for c in u.clauses))
+    from engine.language import kinds
+
+    assert set(kinds_seen) == set(kinds.CURRENT), set(kinds.CURRENT) - set(kinds_seen)
+    assert len(chains) >= 50  # the generator has 58 distinct chains
+
+
+def test_every_main_kind_is_generated(arenas):
+    gen = Generator(arenas["apartment"], seed=1)
+    for kind in sorted(set(PEOPLE) | set(OBJECTS)):
+        sample = gen.command(kind)
+        assert sample.clauses[0]["kind"] == kind
+
+
+def test_every_expansion_ends_with_the_operator_for_counting_and_telling(arenas):
+    """Counting and telling imply a return to the operator and a spoken answer."""
+    from engine.language import FrontEnd
+
+    fe = FrontEnd(arenas["eindhoven2024"], use_fallback=False)
+    gen = Generator(arenas["eindhoven2024"], seed=7)
+    for kind in ("countObjOnPlcmt", "countPrsInRoom", "countClothPrsInRoom", "tellPrsInfoInLoc",
+                 "tellObjPropOnPlcmt", "tellCatPropOnPlcmt"):
+        for _ in range(20):
+            steps = fe.understand(gen.command(kind).sentence).steps
+            assert steps[-2] == {"kind": "navigate", "args": {"to": "operator"}}
+            assert steps[-1]["kind"] == "say" and steps[-1]["args"]["to"] == "operator"
