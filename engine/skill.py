@@ -17,7 +17,13 @@ Lifecycle, fixed here once (the names py_trees users know):
 ``update() -> str``
     once per tick while active; returns ``RUNNING`` or an outcome in ``outcomes``.
 ``terminate(outcome)``
-    once, when the skill finished (with its outcome) or was halted (with ``HALTED``).
+    once, when the skill finished (with its outcome) or was halted (with ``HALTED``); only
+    after ``initialise()`` ran, so cleanup never meets a half-started action.
+
+The engine's :class:`engine.node.SkillNode` runs this lifecycle: it resolves ``$key``
+parameters and checks ``requires`` on entry (a missing part ends the skill ``failed`` with the
+reason in the trace, without calling it), treats :class:`engine.errors.NotAvailable` raised by a
+skill as ``failed``, and re-raises any other exception with the state path.
 
 Ports: ``inputs`` and ``outputs`` declare the blackboard keys a skill reads and writes, with
 their Python types, so the validator can prove a mission sound before anything moves.
