@@ -76,7 +76,9 @@ class _Builder:
             heads[name] = head
             exits[name] = outs
         outcome_nodes: dict[str, str] = {}
-        reached = {t for s in machine.states.values() for t in s.transitions.values() if t in machine.outcomes}
+        reached = {t for name, st in machine.states.items()
+                   for t in _transitions(mf, st, docpath + ("states", name), machine).values()
+                   if t in machine.outcomes}
         for outcome in machine.outcomes:
             if outcome in reached:
                 nid = _ident(ids + ("out", outcome))
@@ -86,7 +88,7 @@ class _Builder:
         if machine.initial in heads:
             self.graph.edges.append(Edge(entry.id, heads[machine.initial]))
         for name, state in machine.states.items():
-            for outcome, target in state.transitions.items():
+            for outcome, target in _transitions(mf, state, docpath + ("states", name), machine).items():
                 dst = heads.get(target) or outcome_nodes.get(target)
                 src = exits[name].get(outcome, exits[name].get("*"))
                 if dst and src:
@@ -136,11 +138,21 @@ class _Builder:
             for a, b in zip(heads, heads[1:]):
                 self.graph.edges.append(Edge(a, b, word, "dashed"))
         outs: dict[str, str] = {}
-        for outcome in state.transitions:  # type: ignore[attr-defined]
+        for outcome in mf.outcomes.get(docpath) or state.transitions:  # type: ignore[attr-defined]
             nid = _ident(ids + ("out", outcome))
             cluster.nodes.append(Node(nid, ("✔ " if outcome == "succeeded" else "✘ ") + outcome, "outcome"))
             outs[outcome] = nid
         return entry.id, outs
+
+
+def _transitions(mf: MissionFile, state: BaseModel, docpath: tuple, machine: m.Machine) -> dict[str, str]:
+    """A state's transitions, with the runtime's implicit ones: an outcome of the state that is
+    also an outcome of the machine, and has no transition, ends the machine with it."""
+    table = dict(state.transitions)  # type: ignore[attr-defined]
+    for outcome in mf.outcomes.get(docpath, ()):
+        if outcome not in table and outcome in machine.outcomes:
+            table[outcome] = outcome
+    return table
 
 
 def _title(state: BaseModel) -> str:
@@ -251,6 +263,8 @@ def to_mermaid(graph: Graph) -> str:
     owner: dict[str, str] = {}
 
     def index(c: Cluster) -> None:
+        for sub in c.clusters:
+            owner[sub.id] = c.id
         for n in c.nodes:
             owner[n.id] = c.id
             if n.kind == "entry":
@@ -265,8 +279,9 @@ def to_mermaid(graph: Graph) -> str:
     inner: dict[str, list[Edge]] = {}
     outer: list[Edge] = []
     for e in graph.edges:
-        if kinds.get(e.src) == "entry" and owner[e.src] != graph.root.id:
-            inner.setdefault(owner[e.src], []).append(e)
+        dst = alias.get(e.dst, e.dst)
+        if kinds.get(e.src) == "entry" and owner[e.src] != graph.root.id and owner.get(dst) == owner[e.src]:
+            inner.setdefault(owner[e.src], []).append(Edge(e.src, dst, e.label, e.style))
         else:
             outer.append(e)
 

@@ -16,11 +16,20 @@ from __future__ import annotations
 from typing import Any
 
 from pydantic import TypeAdapter
+from pydantic.json_schema import GenerateJsonSchema
 
 from engine.dsl import model as m
+from engine.dsl.validate import expression_params
 from engine.skill import Skill
 
 SCHEMA_ID = "https://homebot.dev/schema/mission-1.json"
+
+
+class _Lenient(GenerateJsonSchema):
+    """A parameter type JSON Schema cannot express (a compiled condition) becomes "any value"."""
+
+    def handle_invalid_for_json_schema(self, schema: Any, error_info: str) -> dict[str, Any]:
+        return {}
 
 
 def mission_schema(skills: dict[str, type[Skill]] | None = None) -> dict[str, Any]:
@@ -34,7 +43,10 @@ def mission_schema(skills: dict[str, type[Skill]] | None = None) -> dict[str, An
         rules = []
         for name in sorted(skills):
             cls = skills[name]
-            pschema = cls.Params.model_json_schema(ref_template="#/$defs/{model}")
+            pschema = cls.Params.model_json_schema(ref_template="#/$defs/{model}", schema_generator=_Lenient)
+            for pname in expression_params(cls):
+                pschema.setdefault("properties", {})[pname] = {
+                    "type": "string", "description": "a condition, e.g. \"$count >= 3 and $object != 'none'\""}
             for dname, dschema in pschema.pop("$defs", {}).items():
                 defs.setdefault(dname, dschema)
             pschema["properties"] = {

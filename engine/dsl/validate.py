@@ -95,6 +95,8 @@ class MissionFile:
     """Skill states and actions by their document path -> the registered class."""
     key_types: dict[str, str] = field(default_factory=dict)
     """Every blackboard key of this file's scope -> its type word."""
+    outcomes: dict[Path_, tuple[str, ...]] = field(default_factory=dict)
+    """Every state (by document path) -> its outcomes, as the runtime will have them."""
 
     @property
     def is_queue(self) -> bool:
@@ -237,6 +239,8 @@ class _FileChecker:
         for name, state in machine.states.items():
             spath = path + ("states", name)
             outcomes = self.state(state, spath, in_machine=True)
+            if outcomes is not None:
+                self.mf.outcomes[spath] = outcomes
             edges[name] = set(state.transitions.values())
             for outcome, target in state.transitions.items():
                 if outcomes is not None and outcome not in outcomes:
