@@ -99,6 +99,10 @@ def pose_error(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 # ---------------------------------------------------------------------------------------------
 
 
+def _first(e: tuple[float, list[float]]) -> float:
+    return e[0]
+
+
 def _wrap_near(theta: float, seed: float, lo: float, hi: float) -> float | None:
     """The representative of ``theta`` (mod 2 pi) within [lo, hi] nearest ``seed``, or None."""
     t = theta + TWO_PI * round((seed - theta) / TWO_PI)
@@ -276,10 +280,11 @@ class ArmKinematics:
                 found.append((d, [t1, x1, x2, wa, wb, wc]))
         if not found:
             return []
-        found.sort(key=lambda e: e[0])
-        g = self._signs
-        return [np.array([th[0] * g[0], th[1] * g[1], th[2] * g[2], th[3] * g[3], th[4] * g[4], th[5] * g[5]])
-                for _, th in found]
+        if len(found) > 1:
+            found.sort(key=_first)
+        g0, g1, g2, g3, g4, g5 = self._signs
+        array = np.array
+        return [array([th[0] * g0, th[1] * g1, th[2] * g2, th[3] * g3, th[4] * g4, th[5] * g5]) for _, th in found]
 
     def ik_batch(self, Ts: np.ndarray, seeds: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Solve N poses (N, 4, 4) at once: (q (N, n) nearest each seed, ok (N,)).
