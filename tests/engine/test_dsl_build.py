@@ -201,5 +201,5 @@ def test_queue_mission_checks_task_args(tmp_path: Path) -> None:
     assert got == [
         (4, 5, "task 'greet' needs argument 'who'"),
         (4, 26, "task 'greet' has no input 'whom'"),
-        (5, 13, f"no machine for task kind 'great' (looked for {tmp_path / 'tasks' / 'great.yaml'})"),
+        (5, 12, f"no machine for task kind 'great' (looked for {tmp_path / 'tasks' / 'great.yaml'})"),
     ]
