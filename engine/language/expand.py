@@ -144,7 +144,7 @@ def _count_obj_on_plcmt(c: Context, a: dict) -> None:
 def _count_prs_in_room(c: Context, a: dict) -> None:
     c.go(a["room"])
     keys = ("gesture", "pose", "gender", "color", "clothes")
-    c.add("count", what="persons", **{k: a[k] for k in keys if k in a}, where=a["room"])
+    c.add("count", what="persons", **{k: attribute(a[k]) for k in keys if k in a}, where=a["room"])
     c.back_and_say(COUNT)
 
 

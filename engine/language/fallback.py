@@ -17,6 +17,7 @@ The result is marked ``"method": "fallback"`` with its confidence, so nothing is
 
 from __future__ import annotations
 
+import difflib
 from dataclasses import dataclass
 from functools import cache
 from typing import TYPE_CHECKING, Any
@@ -155,6 +156,9 @@ class _Frames:
             if not self.holding:
                 self.add("takeObj")
                 self.holding = True
+            if to_me:  # "fetch me an apple"
+                self.add("deliverObjToMe")
+                self.holding = False
             return True
         if verb == "deliver":
             if not self.holding:
@@ -200,6 +204,11 @@ class _Frames:
         return False
 
 
+def _looks_like_vocabulary(word: str, lexicon: Lexicon) -> bool:
+    vocab = {w for klass in _ARENA_CLASSES for p in lexicon.class_phrases.get(klass, []) for w in p.lower().split()}
+    return bool(difflib.get_close_matches(word, sorted(vocab), n=1, cutoff=0.75))
+
+
 def understand(sentence: str, arena: Arena, lexicon: Lexicon) -> Understanding:
     """Clauses for a paraphrase, or a refusal listing what was recognised."""
     from engine.language.understand import Understanding
@@ -215,7 +224,11 @@ def understand(sentence: str, arena: Arena, lexicon: Lexicon) -> Understanding:
     if not content or not segs or not frames.clauses:
         confidence = 0.0
     else:
-        confidence = round(len(known) / len(content) * filled / len(segs), 2)
+        confidence = len(known) / len(content) * filled / len(segs)
+        # An unknown word that looks like an arena name ("tabel") is a misheard name, not filler:
+        # filling the frame without it would guess a different place or object.
+        misheard = [i for i in content if i.role == "unknown" and _looks_like_vocabulary(i.value, lexicon)]
+        confidence = round(confidence * 0.5 ** len(misheard), 2)
     if confidence >= THRESHOLD:
         return Understanding(sentence, True, "fallback", None, frames.clauses, [], confidence=confidence)
     result = Understanding(sentence, False, confidence=confidence, recognised=recognised)

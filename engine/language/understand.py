@@ -179,10 +179,15 @@ class FrontEnd:
         for c in candidates:
             by_len.setdefault(len(c.split()), {})[c.lower()] = c
         scored: list[tuple[float, str]] = []
-        for length, table in by_len.items():
-            probe = " ".join(ws[i:i + length])
-            for m in difflib.get_close_matches(probe, list(table), n=3, cutoff=0.7):
-                scored.append((difflib.SequenceMatcher(None, probe, m).ratio(), table[m]))
+        for start in (i, i - 1, i - 2):  # the slip may be the second word of a name ("kitchen tabel")
+            if start < 0:
+                continue
+            for length, table in by_len.items():
+                if start + length <= i:
+                    continue
+                probe = " ".join(ws[start:start + length])
+                for m in difflib.get_close_matches(probe, list(table), n=3, cutoff=0.7):
+                    scored.append((difflib.SequenceMatcher(None, probe, m).ratio(), table[m]))
         scored.sort(key=lambda x: -x[0])
         return list(dict.fromkeys(name for _, name in scored))[:3]
 

@@ -1,0 +1,102 @@
+"""Unparseable sentences: where it went wrong, what was expected, the closest names; and the
+paraphrase fallback, which says it is a fallback, scores itself, and refuses below its threshold."""
+
+from __future__ import annotations
+
+import pytest
+
+from engine.language import CommandNotUnderstood
+from engine.language.fallback import THRESHOLD
+
+
+def test_near_miss_word_gets_the_closest_arena_names(apartment):
+    u = apartment.understand("Go to the kitchn then find a cup and take it and bring it to me")
+    assert not u.ok
+    assert u.position == {"char": 10, "word": "kitchn", "index": 3}
+    assert u.error == "unexpected word 'kitchn' at character 10"
+    assert u.near[0] == "kitchen"
+    assert u.expected == ["a location", "a room"]
+    assert u.hint.startswith("did you mean 'kitchen'")
+
+
+def test_near_miss_in_a_multi_word_name(apartment):
+    u = apartment.understand("Take a cup from the kitchen tabel and bring it to me")
+    assert not u.ok and u.position["word"] == "tabel"
+    assert u.near[0] == "kitchen table"
+
+
+def test_sentence_that_ends_too_early(apartment):
+    u = apartment.understand("Go to the kitchen then find a")
+    assert not u.ok
+    assert u.error == "the command ends too early after 'a'"
+    assert u.position == {"char": 29, "word": "", "index": 7}
+    assert set(u.expected) == {"an object", "an object category"}
+
+
+def test_expected_is_what_truly_fits(apartment):
+    """LALR's merged lookaheads would also offer colours after "find a"; the report must not."""
+    u = apartment.understand("Find a sofa in the kitchen then take it and bring it to me")
+    assert "a colour" not in u.expected
+
+
+def test_tasks_for_raises_a_homebot_error_with_the_hint(apartment):
+    with pytest.raises(CommandNotUnderstood) as info:
+        apartment.tasks_for("Go to the kitchn then find a cup")
+    assert "kitchn" in str(info.value) and "kitchen" in info.value.hint
+
+
+def test_tasks_for_returns_typed_tasks(apartment):
+    tasks = apartment.tasks_for("Go to the kitchen then find a cup and take it and bring it to me")
+    assert [t.brief() for t in tasks] == [
+        "navigate(to=kitchen)", "find_object(object=cup, where=kitchen)", "pick(object=cup)",
+        "navigate(to=operator)", "give(object=cup, to=operator)"]
+    assert tasks[0].origin.startswith("Go to the kitchen")
+
+
+@pytest.mark.parametrize("sentence,chain", [
+    ("Could you head over to the kitchen, grab a cola and bring it back to me?",
+     ["goToLoc", "findObj", "takeObj", "deliverObjToMe"]),
+    ("Please go to the kitchen and find a cup, then bring it to me",
+     ["goToLoc", "findObj", "takeObj", "deliverObjToMe"]),
+    ("I need you to pick up the sponge from the hallway cabinet and put it on the desk",
+     ["goToLoc", "findObj", "takeObj", "placeObjOnPlcmt"]),
+    ("Can you fetch me an apple from the coffee table?",
+     ["goToLoc", "findObj", "takeObj", "deliverObjToMe"]),
+    ("Go to the couch, meet Alex and follow him to the kitchen",
+     ["goToLoc", "meetName", "followPrsToRoom"]),
+])
+def test_paraphrases_fill_the_same_clause_frames(apartment, sentence, chain):
+    u = apartment.understand(sentence)
+    assert u.ok and u.method == "fallback", u.as_json()
+    assert [c["kind"] for c in u.clauses] == chain
+    assert u.confidence >= THRESHOLD
+    assert u.as_json()["method"] == "fallback" and "confidence" in u.as_json()
+
+
+def test_paraphrase_keeps_the_entities(apartment):
+    u = apartment.understand("Could you head over to the kitchen, grab a cola and bring it back to me?")
+    assert u.clauses[0]["args"] == {"room": "kitchen"}
+    assert u.clauses[1]["args"] == {"object": "cola"}
+    assert [s["kind"] for s in u.steps] == ["navigate", "find_object", "pick", "navigate", "give"]
+
+
+@pytest.mark.parametrize("sentence", [
+    "Could you dance with the cat in the kitchen",
+    "Make me a sandwich",
+    "kitchen cola",
+])
+def test_low_confidence_is_a_refusal_saying_what_was_recognised(apartment, sentence):
+    u = apartment.understand(sentence)
+    assert not u.ok
+    assert u.as_json()["ok"] is False and "error" in u.as_json()
+
+
+def test_refusal_lists_the_recognised_words(apartment):
+    u = apartment.understand("Could you dance with the cat in the kitchen")
+    assert {"text": "kitchen", "as": "room"} in u.recognised
+    assert "recognised: kitchen (room)" in u.hint
+
+
+def test_fallback_never_claims_grammar(apartment):
+    u = apartment.understand("Please go to the kitchen and find a cup, then bring it to me")
+    assert u.method == "fallback" and u.grammar is None
