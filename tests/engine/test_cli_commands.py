@@ -162,3 +162,14 @@ def test_missing_argument_is_a_usage_error(capsys: pytest.CaptureFixture[str]) -
     err = capsys.readouterr().err
     assert "usage:" in err
     no_traceback(err)
+
+
+def test_run_live_view_on_a_terminal(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    import sys
+
+    monkeypatch.setattr(sys.stdout, "isatty", lambda: True, raising=False)
+    assert main(["run", str(ROOT / "missions/golden/g15_queue_retry.yaml"), "--backend", "dry"]) == 1
+    out = capsys.readouterr().out
+    assert "homebot run" in out  # the panel's title
+    assert "speak(text=skipped) -> skipped" in out
+    assert "'failed'" in out and "finished" in out
