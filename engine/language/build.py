@@ -285,8 +285,8 @@ def earley_parser(name: str, arena: Arena) -> tuple[Lark, Any]:
         alts = by_terminal.get(term)
         if alts:
             lines.append(f"{term}: " + " | ".join(f'"{a}"' for a in sorted(alts, key=len, reverse=True)))
-        else:
-            lines.append(f"%declare {term}")
+        else:  # a class with no phrase in this arena: a terminal that never matches
+            lines.append(f"{term}: /\\x00{term}\\x00/")
     for klass in sorted(classes):
         lines.append(f"{klass}: " + " | ".join(lexicon.terminals_of(klass)))
     for union in sorted(unions):

@@ -1,0 +1,122 @@
+"""GPSR parse speed: sentences per second, parse plus task expansion, LALR beside Earley, one core.
+
+The sentences come from the tests' generator (``tests/language/sentence_gen.py``, written from
+the specification's templates), seeded, over the default apartment and the Eindhoven 2024 arena.
+The main path is the LALR(1) parser with the phrase lexer and the clause builder applied during
+the parse, then task expansion into ``engine.tasks.Task`` entries. The baseline is the same
+generated grammar with the phrases spelled out as string terminals under Lark's Earley parser
+(dynamic lexer), whose tree is then run through the same clause builder and expansion.
+
+    python benchmarks/parse_speed.py [--sentences 20000] [--earley 300] [--seed 0]
+"""
+
+from __future__ import annotations
+
+import argparse
+import gc
+import json
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests" / "language"))
+
+from lark import Tree  # noqa: E402
+from sentence_gen import Generator  # noqa: E402
+
+from engine.language import FrontEnd, load_arena  # noqa: E402
+from engine.language.build import build, earley_parser  # noqa: E402
+from engine.language.expand import expand, to_tasks  # noqa: E402
+from engine.language.lexicon import words  # noqa: E402
+
+ARENAS = {"apartment": (ROOT / "sim" / "worlds" / "apartment.yaml", True),
+          "eindhoven2024": (ROOT / "missions" / "arenas" / "eindhoven2024.yaml", False)}
+
+
+def _evaluate(tree, builder):
+    if isinstance(tree, Tree):
+        children = []
+        for child in tree.children:
+            value = _evaluate(child, builder)
+            if isinstance(value, Tree):  # an inlined helper rule: splice its children
+                children.extend(value.children)
+            else:
+                children.append(value)
+        return builder.__default__(tree.data, children, None)
+    return tree
+
+
+def bench_arena(name: str, n: int, n_earley: int, seed: int) -> dict:
+    path, world = ARENAS[name]
+    arena = load_arena(path, world=world)
+    t0 = time.perf_counter()
+    built = build("gpsr", arena)
+    build_s = time.perf_counter() - t0
+    gen = Generator(arena, seed=seed)
+    sentences = [gen.sample().sentence for _ in range(n)]
+    n_words = sum(len(s.split()) for s in sentences) / n
+
+    gc.collect()
+    t0 = time.perf_counter()
+    for s in sentences:
+        to_tasks(expand(built.parse(s), arena), origin=s)
+    lalr_full = n / (time.perf_counter() - t0)
+
+    t0 = time.perf_counter()
+    for s in sentences:
+        built.parse(s)
+    lalr_parse = n / (time.perf_counter() - t0)
+
+    fe = FrontEnd(arena)
+    t0 = time.perf_counter()
+    for s in sentences:
+        fe.understand(s)
+    front = n / (time.perf_counter() - t0)
+
+    t0 = time.perf_counter()
+    earley, builder = earley_parser("gpsr", arena)
+    earley_build_s = time.perf_counter() - t0
+    sample = sentences[:n_earley]
+    normalised = [" ".join(w for w, _ in words(s) if w != ",") for s in sample]
+    t0 = time.perf_counter()
+    same = 0
+    for s, text in zip(sample, normalised):
+        clauses = _evaluate(earley.parse(text), builder)
+        to_tasks(expand(clauses, arena), origin=s)
+        same += clauses == built.parse(s)
+    earley_full = len(sample) / (time.perf_counter() - t0)
+    return {"arena": name, "sentences": n, "mean_words": round(n_words, 1),
+            "lalr_build_s": round(build_s, 3), "earley_build_s": round(earley_build_s, 3),
+            "lalr_parse_expand_tasks_per_s": round(lalr_full), "lalr_parse_only_per_s": round(lalr_parse),
+            "front_end_understand_per_s": round(front),
+            "earley_parse_expand_tasks_per_s": round(earley_full, 1),
+            "earley_sentences": len(sample), "earley_same_clauses": same,
+            "speedup": round(lalr_full / earley_full, 1)}
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--sentences", type=int, default=20000, help="generated sentences per arena (LALR)")
+    ap.add_argument("--earley", type=int, default=300, help="of those, how many Earley parses as well")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--json", action="store_true", help="one JSON object per arena")
+    args = ap.parse_args(argv)
+    for name in ARENAS:
+        row = bench_arena(name, args.sentences, args.earley, args.seed)
+        if args.json:
+            print(json.dumps(row))
+            continue
+        print(f"{name}: {row['sentences']} sentences, {row['mean_words']} words on average")
+        print(f"  LALR   parse+expand+Task  {row['lalr_parse_expand_tasks_per_s']:>8} sentences/s"
+              f"   (parse only {row['lalr_parse_only_per_s']}, front end with error paths {row['front_end_understand_per_s']};"
+              f" build {row['lalr_build_s']} s)")
+        print(f"  Earley parse+expand+Task  {row['earley_parse_expand_tasks_per_s']:>8} sentences/s"
+              f"   ({row['earley_sentences']} sentences, {row['earley_same_clauses']} with identical clauses;"
+              f" build {row['earley_build_s']} s)")
+        print(f"  LALR / Earley: {row['speedup']}x")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
