@@ -73,3 +73,46 @@ def test_camera_intrinsics_from_fov():
     assert k.fx == pytest.approx(554.38, abs=0.01) and k.K[0, 2] == 320
     assert k.horizontal_fov == pytest.approx(1.047)
     assert math.degrees(k.vertical_fov) == pytest.approx(46.8, abs=0.1)
+
+
+def test_hsrb_interface_facade_names_and_missing_items():
+    from robots.hsrb_interface import Robot
+
+    class Arm:
+        def move_to_neutral(self):
+            return hal.ActionHandle.completed("arm")
+
+    class Head:
+        def look_at(self, point, ref_frame_id="map"):
+            self.looked = (tuple(point), ref_frame_id)
+            return hal.ActionHandle.completed("head")
+
+    class Hsr(hal.RobotBase):
+        name = "hsr"
+
+        def __init__(self):
+            self.arm, self.base, self.head = Arm(), object(), Head()
+
+    class Msr(hal.RobotBase):
+        name = "msr1"
+        missing_reasons = {"suction": "no suction on the MSR-1"}
+
+        def __init__(self):
+            self.arm, self.base = Arm(), object()
+
+    with Robot(Hsr()) as robot:
+        wb = robot.get("whole_body")
+        assert wb.move_to_neutral().succeeded
+        assert wb.gaze_point((1, 2, 0.5)).succeeded
+        assert robot.get("omni_base") is robot._robot.base
+        assert ("omni_base", "mobile_base") in robot.list()
+    r = Robot(Msr())
+    assert r.try_get("suction") is None
+    with pytest.raises(NotAvailable) as err:
+        r.get("suction")
+    assert "no suction on the MSR-1" in err.value.message
+    with pytest.raises(NotAvailable):
+        r.get("whole_body").gaze_point((1, 0, 0))
+    with pytest.raises(NotAvailable) as err:
+        r.get("omni_bas")
+    assert "omni_base" in err.value.hint
