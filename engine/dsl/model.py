@@ -51,7 +51,7 @@ COMPOSITES = ("sequence", "fallback", "parallel")
 DECORATORS = ("retry", "timeout", "repeat", "invert", "force_outcome")
 
 Name = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", description="a name: letters, digits, _")]
-Key = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_.]*$", description="a blackboard key")]
+Key = Annotated[str, Field(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", description="a blackboard key")]
 
 
 class _Strict(BaseModel):

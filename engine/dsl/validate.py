@@ -35,8 +35,8 @@ from engine.errors import SourceErrors, SourceProblem
 from engine.registry import did_you_mean
 from engine.skill import FAILED, SUCCEEDED, Skill
 
-KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_.]*$")
-"""What a blackboard key looks like."""
+KEY = re.compile(r"^[A-Za-z_][A-Za-z0-9_]*$")
+"""What a blackboard key looks like (a whole key: fields are read in conditions, ``$pose.x``)."""
 
 COMPOSITE_OUTCOMES = (SUCCEEDED, FAILED)
 """What every composite (and ``invert``) ends with."""
@@ -293,6 +293,14 @@ class _FileChecker:
             return tuple(state.machine.outcomes)
         if isinstance(state, m.IncludeState):
             return self.include(state, path)
+        if isinstance(state, m.ParallelState):
+            n = len(state.parallel)
+            for which in ("success", "failure"):
+                value = getattr(state.policy, which)
+                if isinstance(value, int) and value > n:
+                    self.problem(path + ("policy", which), f"{which} policy {value} is more than the {n} "
+                                 "children of this parallel", f"use a count from 1 to {n}, `one` or `all`",
+                                 reference="bad-policy")
         names: set[str] = set()
         child_outcomes: tuple[str, ...] | None = None
         for step, child in m.children(state):
@@ -327,8 +335,10 @@ class _FileChecker:
         for key, kpath in [(k, (p,)) for p, k in refs.items()] + [(k, (p,) + q) for p, ks in nested.items()
                                                                   for k, q in ks]:
             if not KEY.match(key):
-                self.problem(path + ("params",) + kpath, f"{'$' + key!r} is not a blackboard reference",
-                             "keys are letters, digits, `_` and `.`; write `$$` for a literal `$`",
+                hint = (f"a parameter reads a whole key (`${key.split('.')[0]}`); read a field in a `check` "
+                        "condition" if "." in key and KEY.match(key.split(".")[0]) else
+                        "keys are letters, digits and `_`; write `$$` for a literal `$`")
+                self.problem(path + ("params",) + kpath, f"{'$' + key!r} is not a blackboard reference", hint,
                              reference="bad-reference")
         fields = cls.Params.model_fields
         try:
@@ -356,10 +366,13 @@ class _FileChecker:
                 self.problem(path + ("params", param), f"skill {name!r} has no parameter {param!r}",
                              _near(param, fields, "parameters"), key=True, reference="unknown-param")
                 continue
-            self.reads.append(_Access(key, annotation_names(finfo.annotation), path + ("params", param),
-                                      f"parameter {param!r} of skill {name!r}"))
+            if KEY.match(key):
+                self.reads.append(_Access(key, annotation_names(finfo.annotation), path + ("params", param),
+                                          f"parameter {param!r} of skill {name!r}"))
         for param, found in nested.items():
             for key, q in found:
+                if not KEY.match(key):
+                    continue
                 self.reads.append(_Access(key, "any", path + ("params", param) + q,
                                           f"parameter {param!r} of skill {name!r}"))
         for port in remap:
@@ -401,6 +414,11 @@ class _FileChecker:
         return False
 
     def include(self, state: m.IncludeState, path: Path_) -> tuple[str, ...] | None:
+        if Path(state.include).is_absolute():
+            self.problem(path + ("include",), f"include path {state.include!r} is absolute",
+                         "write it relative to this file, so the mission works from any checkout",
+                         reference="include-absolute")
+            return None
         target = (self.mf.path.parent / state.include)
         real = target.resolve()
         if real in self.stack:
@@ -492,7 +510,7 @@ class _FileChecker:
                              f"which is {have[0]} ({have[1]})", "remap the port to a key of the same type",
                              reference="type-mismatch")
         for r in self.reads:
-            if r.key not in written and r.key.split(".")[0] not in written:
+            if r.key not in written:
                 self.problem(r.path, f"blackboard key {r.key!r} is read by {r.what} but nothing writes it",
                              _near(r.key, known, "keys") + "; or declare it under `blackboard:` with a default",
                              reference="unwritten-key")

@@ -290,3 +290,18 @@ def test_state_without_a_kind(tmp_path: Path) -> None:
     assert p.message.startswith("unknown key 'skil': a state needs one of skill, machine, include")
     assert p.hint == "did you mean 'skill'?"
     assert at(p) == (6, 7)
+
+
+def test_parameter_reference_to_a_field_is_refused_with_a_hint(tmp_path: Path) -> None:
+    p = one(tmp_path, HEAD + "blackboard: {pose: {type: dict, default: {}}}\ninitial: a\nstates:\n  a:\n"
+            "    skill: say\n    params: {text: $pose.x}\n    transitions: {failed: failed}\n")
+    assert p.message == "'$pose.x' is not a blackboard reference"
+    assert "read a field in a `check` condition" in p.hint
+    assert at(p) == (9, 20)
+
+
+def test_parallel_policy_larger_than_its_children(tmp_path: Path) -> None:
+    p = one(tmp_path, HEAD + "initial: a\nstates:\n  a:\n    parallel:\n      - {skill: succeed}\n"
+            "    policy: {success: 3}\n")
+    assert p.message == "success policy 3 is more than the 1 children of this parallel"
+    assert at(p) == (9, 23)
