@@ -26,32 +26,9 @@ from engine.errors import HomebotError
 from robots.hal import Pose2D, RGBDImage
 from sim.robot import SimRobot
 from sim.sensors import load_renderer, pose_matrix, render
-from sim.world import PHYSICS_HZ, SimWorld
+from sim.world import PHYSICS_HZ, SimWorld, quiet_stdout
 from sim.worlds import DEFAULT_WORLD
 from sim.worlds.loader import World, load_world
-
-
-@contextlib.contextmanager
-def quiet_stdout():  # type: ignore[no-untyped-def]
-    """Silence PyBullet's C-level prints (``argv[0]=``, URDF merge notes) on file descriptor 1."""
-    try:
-        fd = os.dup(1)
-    except OSError:
-        yield
-        return
-    try:
-        with open(os.devnull, "w") as null:
-            import sys
-
-            sys.stdout.flush()
-            os.dup2(null.fileno(), 1)
-            try:
-                yield
-            finally:
-                sys.stdout.flush()
-                os.dup2(fd, 1)
-    finally:
-        os.close(fd)
 
 
 class Oracle:

@@ -12,8 +12,8 @@ controllers advance, finish or fail their handles there. Limits come from the de
   (HSR torso at half the lift, finger joints) are commanded from their leaders here;
 * gripper: position control of the finger joints with the effort limited; a **contact-gated hold**
   (a fixed constraint palm-object) engages only while both finger pads touch the same object and
-  the hand is closing or closed on it, and is released as soon as either pad loses contact or the
-  hand opens. Friction alone slips for heavier objects at PyBullet's soft contacts; the hold is
+  the hand is closing or closed on it (a finger = its pad and the links up to the palm), and is
+  released as soon as either finger loses contact or the hand opens. Friction alone slips for heavier objects at PyBullet's soft contacts; the hold is
   what a real hand's compliance gives;
 * suction: holds an object only while suction is on and the nozzle touches it (a constraint made
   at contact, dropped when suction is turned off).
@@ -375,8 +375,10 @@ class SimGripper:
     def __init__(self, robot: "SimRobot") -> None:
         self.r = robot
         self.model = robot.description.gripper
-        self.pads = [robot.link_index(n) for n in self.model.pad_links]
         self.palm = robot.link_index(robot.description.ee_link)
+        # each finger: its pad link and the links between it and the palm (an HSR finger closes
+        # on a can with its proximal link as often as with its distal pad)
+        self.fingers = [self._chain(robot.link_index(n)) for n in self.model.pad_links]
         self.motor = self.model.motor_joint
         self.handle: ActionHandle | None = None
         self.effort: float | None = None
@@ -429,11 +431,18 @@ class SimGripper:
     def is_moving(self) -> bool:
         return self.handle is not None and not self.handle.done
 
-    def _touching(self, link: int) -> set[int]:
-        return {c[2] for c in self.r.pc.getContactPoints(bodyA=self.r.body, linkIndexA=link) if c[2] != self.r.body}
+    def _chain(self, link: int) -> set[int]:
+        out = set()
+        while link >= 0 and link != self.palm:
+            out.add(link)
+            link = self.r.pc.getJointInfo(self.r.body, link)[16]
+        return out
+
+    def _touching(self, links: set[int]) -> set[int]:
+        return {c[2] for c in self.r.pc.getContactPoints(bodyA=self.r.body) if c[3] in links and c[2] != self.r.body}
 
     def _squeezed(self) -> int | None:
-        common = self._touching(self.pads[0]) & self._touching(self.pads[1])
+        common = self._touching(self.fingers[0]) & self._touching(self.fingers[1])
         common &= set(self.r.movable_bodies())
         return min(common) if common else None
 
