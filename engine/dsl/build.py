@@ -160,21 +160,38 @@ def input_defaults(mf: MissionFile) -> dict[str, Any]:
     return {k: d.default for k, d in mf.mission.inputs.items() if d.has_default}
 
 
-def task_factory(tasks_dir: str | Path, skills: dict | None = None):
+def default_tasks_dir() -> Path:
+    """``missions/tasks/`` of the installed homebot: where the machine of every task kind lives."""
+    import missions
+
+    return Path(missions.__file__).resolve().parent / "tasks"
+
+
+def task_factory(tasks_dir: str | Path | None = None, skills: dict | None = None):
     """The executor's ``machine_factory``: Task -> the machine of ``<tasks_dir>/<kind>.yaml``.
 
-    Each kind's file is validated once (on first use) and rebuilt per task, with the task's
-    ``args`` written as the machine's inputs. ``$key`` args are left for the runtime to resolve.
+    ``tasks_dir`` defaults to :func:`default_tasks_dir`. Each kind's file is validated once (on
+    first use; an invalid or missing file raises :class:`~engine.errors.SourceErrors`, which the
+    task queue records as that task's failure) and a fresh machine is built per task, with the
+    task's ``args`` written as the machine's inputs on entry.
     """
     from engine.dsl.validate import Validator
 
-    folder = Path(tasks_dir)
+    folder = Path(tasks_dir) if tasks_dir is not None else default_tasks_dir()
     cache: dict[str, MissionFile] = {}
 
     def factory(task: Any) -> Node:
         mf = cache.get(task.kind)
         if mf is None:
-            (mf,) = [Validator(skills).validate(folder / f"{task.kind}.yaml")]
+            path = folder / f"{task.kind}.yaml"
+            if not path.exists():
+                from engine.errors import HomebotError
+                from engine.registry import unknown_name_hint
+
+                known = {p.stem for p in folder.glob("*.yaml")}
+                raise HomebotError(f"no machine for task kind {task.kind!r} (looked for {path})",
+                                   hint=unknown_name_hint(task.kind, known, "task kinds"), reference="unknown-task")
+            mf = Validator(skills).validate(path)
             cache[task.kind] = mf
         return build_task(mf, task)
 

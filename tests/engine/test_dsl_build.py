@@ -167,12 +167,16 @@ def test_task_factory_builds_the_kind_with_args_as_inputs(tmp_path: Path) -> Non
     assert machine.name == "greet"
 
 
-def test_task_factory_reports_an_unknown_kind_as_located_problem(tmp_path: Path) -> None:
-    (tmp_path / "tasks").mkdir()
+def test_task_factory_reports_an_unknown_kind(tmp_path: Path) -> None:
+    write(tmp_path, "tasks/flee.yaml", "version: 1\n")
     factory = task_factory(tmp_path / "tasks", SKILLS)
-    with pytest.raises(SourceErrors) as info:
+    from engine.errors import HomebotError
+
+    with pytest.raises(HomebotError, match="no machine for task kind 'fly'") as info:
         factory(Task(kind="fly", id="t1"))
-    assert info.value.problems[0].message == "file not found"
+    assert "did you mean 'flee'" in info.value.hint
+    with pytest.raises(SourceErrors):  # a kind whose file is invalid: its located problems
+        factory(Task(kind="flee", id="t2"))
 
 
 def test_queue_mission_checks_task_args(tmp_path: Path) -> None:
