@@ -198,6 +198,8 @@ class ArmKinematics:
     def fk_batch(self, Q: np.ndarray) -> np.ndarray:
         """Poses (N, 4, 4) for configurations (N, n)."""
         Q = np.asarray(Q, dtype=float)
+        if Q.ndim != 2 or Q.shape[1] != self.n:
+            raise ValueError(f"fk expects configurations of {self.n} values ({', '.join(self.joint_names)}), got shape {Q.shape}")
         th = Q * self.signs
         R_arm, p_wrist = self._arm_fk(th)
         Rw = R_arm @ _rz(th[:, -3]) @ _ry(th[:, -2]) @ _rz(th[:, -1])
@@ -221,6 +223,8 @@ class ArmKinematics:
             sth = self._default_sth
         else:
             sth = [float(a) * b for a, b in zip(seed, self._signs)]
+            if len(sth) != 6 or len(seed) != 6:
+                raise ValueError(f"seed needs {self.n} values ({', '.join(self.joint_names)}), got {len(seed)}")
         # wrist frame: W = T P^-1  (eq. (3) generalised to the palm offset and flip)
         (a11, a12, a13), (a21, a22, a23), (a31, a32, a33) = self._Rp_T_list
         w11 = r11 * a11 + r12 * a21 + r13 * a31

@@ -134,3 +134,25 @@ def test_urdf_is_cached_outside_the_source_tree_and_stable():
     root = ET.parse(path).getroot()
     mimics = {j.get("name"): j.find("mimic").get("joint") for j in root.iter("joint") if j.find("mimic") is not None}
     assert mimics["torso_lift_joint"] == "arm_lift_joint"
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_finger_pads_close_on_an_object_where_the_opening_formula_says(client, name):
+    """A sphere of diameter D between the finger tips: each pad's clearance to it is
+    (opening(q) - D) / 2, so the fingers meet a 66 mm can when the formula says 66 mm."""
+    desc, body, joints, links = load(client, name)
+    g = desc.gripper
+    D = 0.066
+    ball = pybullet.createMultiBody(0, pybullet.createCollisionShape(pybullet.GEOM_SPHERE, radius=D / 2, physicsClientId=client),
+                                    physicsClientId=client)
+    for angle in (g.open_angle_for(D), g.open_angle_for(D + 0.02), g.command_range[1]):
+        for jname, v in g.joint_targets(angle).items():
+            pybullet.resetJointState(body, joints[jname], v, physicsClientId=client)
+        tips = [link_pose(client, body, links[t])[:3, 3] for t in g.tip_links]
+        assert np.linalg.norm(tips[0] - tips[1]) == pytest.approx(g.opening(angle), abs=2e-3)
+        pybullet.resetBasePositionAndOrientation(ball, ((tips[0] + tips[1]) / 2).tolist(), (0, 0, 0, 1), physicsClientId=client)
+        for pad in g.pad_links:
+            pts = pybullet.getClosestPoints(body, ball, 0.2, linkIndexA=links[pad], physicsClientId=client)
+            gap = min(p[8] for p in pts)
+            assert gap == pytest.approx((g.opening(angle) - D) / 2, abs=3e-3)
+    pybullet.removeBody(ball, physicsClientId=client)
