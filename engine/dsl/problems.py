@@ -82,15 +82,29 @@ def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root:
                   what: str | None = None) -> list[SourceProblem]:
     """One :class:`SourceProblem` per pydantic error, located in ``doc`` (``prefix`` + loc)."""
     out: list[SourceProblem] = []
+    merged: dict[Path_, list[dict[str, Any]]] = {}
     for error in exc.errors(include_url=False):
         loc = tuple(error["loc"])
         path = prefix + strip_tags(loc)
         kind = error["type"]
+        if kind not in ("extra_forbidden", "missing", "state_kind") and path not in doc.values:
+            # a union's member names (``int``, ``literal['all','one']``) are not document keys:
+            # the error belongs to the nearest value that is in the document; merge them there
+            while path and path not in doc.values:
+                path = path[:-1]
+            merged.setdefault(path, []).append(error)
+            continue
         here = what or _describe(path[:-1] if path else path)
         if kind == "extra_forbidden":
             key = str(path[-1])
             owner = model_at(loc[:-1], root)
             known = sorted(owner.model_fields) if owner else []
+            if key in m.KIND_KEYS and owner in m._MODELS.values():
+                first = next(k for k in m.KIND_KEYS if k in owner.model_fields)
+                out.append(doc.problem(path, f"a state has one kind, but this one has both {first!r} and {key!r}",
+                                       "split it into two states, or make one the child of the other", key=True,
+                                       reference="state-kind"))
+                continue
             near = did_you_mean(key, known)
             hint = (f"did you mean {' or '.join(repr(n) for n in near)}?" if near else "") + (
                 f" known keys here: {', '.join(known)}" if known else "")
@@ -110,6 +124,16 @@ def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root:
             field = str(path[-1]) if path else "value"
             out.append(doc.problem(path, f"{field}: {_type_words(error)}", _type_hint(error),
                                    reference="bad-value"))
+    for path, errors in merged.items():
+        field = str(path[-1]) if path else "value"
+        words = []
+        for error in errors:
+            w = _type_words(error).removeprefix("input should be ")
+            if w not in words:
+                words.append(w)
+        message = f"{field}: input should be " + " or ".join(words) if all(
+            _type_words(e).startswith("input should be ") for e in errors) else f"{field}: " + "; ".join(words)
+        out.append(doc.problem(path, message, None, reference="bad-value"))
     return out
 
 

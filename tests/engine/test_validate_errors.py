@@ -305,3 +305,16 @@ def test_parallel_policy_larger_than_its_children(tmp_path: Path) -> None:
             "    policy: {success: 3}\n")
     assert p.message == "success policy 3 is more than the 1 children of this parallel"
     assert at(p) == (9, 23)
+
+
+def test_a_state_with_two_kinds(tmp_path: Path) -> None:
+    p = one(tmp_path, HEAD + "initial: a\nstates:\n  a:\n    skill: succeed\n    sequence: [{skill: fail}]\n")
+    assert p.message == "a state has one kind, but this one has both 'skill' and 'sequence'"
+    assert at(p) == (8, 5)
+
+
+def test_union_alternatives_are_one_problem_at_the_value(tmp_path: Path) -> None:
+    p = one(tmp_path, HEAD + "initial: a\nstates:\n  a:\n    parallel: [{skill: succeed}]\n"
+            "    policy: {success: most}\n")
+    assert p.message.startswith("success: input should be 'all' or 'one' or a valid integer")
+    assert at(p) == (8, 23)
