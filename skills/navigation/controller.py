@@ -53,8 +53,8 @@ class FollowerConfig:
     yaw_tolerance: float = math.radians(2.0)
     k_pos: float = 1.5  # final approach gain (1/s)
     k_yaw: float = 2.0
-    horizon: float = 2.5  # look-ahead of the moving-obstacle test (s)
-    person_margin: float = 0.12
+    horizon: float = 4.0  # look-ahead of the moving-obstacle test (s)
+    person_margin: float = 0.25
     block_time: float = 3.0
     stuck_time: float = 8.0
 
@@ -317,6 +317,9 @@ class PathFollower:
             st.stopped_since = None
             if st.status == "blocked":
                 st.status = "following"
+        yielding = any(float(np.hypot(*(c - here))) < 1.5 and float(np.hypot(*v)) > 0.05 for c, v, _ in tracks)
+        if yielding:  # waiting for a person to pass is not being stuck
+            st.progress_at = now
         if now - st.progress_at > cfg.stuck_time and dist_goal > 0.1 and not final:
             st.status = "stuck"
         c, s_ = math.cos(yaw), math.sin(yaw)

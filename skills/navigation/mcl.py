@@ -44,8 +44,8 @@ class PoseEstimate:
 class MonteCarloLocalizer:
     """A particle filter over (x, y, yaw) in a known occupancy grid."""
 
-    def __init__(self, grid: OccupancyGrid, particles: int = 400, sigma_hit: float = 0.08, z_hit: float = 0.9,
-                 z_rand: float = 0.1, range_max: float = 10.0, beams: int = 90,
+    def __init__(self, grid: OccupancyGrid, particles: int = 600, sigma_hit: float = 0.06, z_hit: float = 0.9,
+                 z_rand: float = 0.1, range_max: float = 10.0, beams: int = 120,
                  alphas: tuple[float, float, float, float] = (0.05, 0.01, 0.05, 0.01),
                  update_min_d: float = 0.03, update_min_a: float = 0.05, seed: int = 0) -> None:
         self.grid = grid

@@ -102,7 +102,7 @@ class Navigator:
             self._odom_origin = None
         self.mcl.predict(_pose_tuple(base.odometry))
         scan = scan if scan is not None else self.robot.lidar.scan()
-        self.mcl.update(scan.ranges, scan.angles, self._offset)
+        self.mcl.update(scan.ranges, scan.angles, self._offset, force=self._settle > 0)
         e = self.mcl.estimate()
         if self.record_truth:
             t = base.pose
@@ -175,12 +175,30 @@ class Navigator:
         self.stats.min_clearance = min(self.stats.min_clearance, fl.state.min_clearance)
         st = fl.state.status
         if st == "arrived":
-            return self._finish("succeeded", "")
+            return self._settle_at_goal(now)
         if st == "blocked":
             return self._replan_around(pts, pose, now)
         if st == "stuck":
             return self._recover(now)
         self.robot.base.command_velocity(vx, vy, wz)
+        return RUNNING
+
+    def _settle_at_goal(self, now: float) -> str:
+        """Standing on the goal: a few more filter updates at rest (they average the scan noise),
+        then accept, or creep back onto the goal if the refined estimate says we are off."""
+        self.robot.base.command_velocity(0.0, 0.0, 0.0)
+        if self.mcl is None:
+            return self._finish("succeeded", "")
+        self._settle += 1
+        if self._settle < 4:
+            return RUNNING
+        e = self.mcl.estimate()
+        gx, gy, gyaw = self._goal
+        off = math.hypot(e.x - gx, e.y - gy)
+        dyaw = abs((e.yaw - gyaw + math.pi) % (2 * math.pi) - math.pi)
+        if (off <= self.pos_tol * 0.6 and dyaw <= self.yaw_tol * 0.6) or self._settle > 40:
+            return self._finish("succeeded", "")
+        self.follower.state.status = "following"
         return RUNNING
 
     def _replan_around(self, pts: np.ndarray, pose, now: float) -> str:

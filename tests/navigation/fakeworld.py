@@ -90,8 +90,11 @@ class FakeWorld:
         a, b = np.asarray(p["from"], float), np.asarray(p["to"], float)
         L = float(np.hypot(*(b - a)))
         t = max(0.0, self.t - p.get("start", 0.0))
-        d = (t * p["speed"]) % (2 * L)
-        d = d if d <= L else 2 * L - d
+        if p.get("once", True):  # walk across once and stay at the end
+            d = min(t * p["speed"], L)
+        else:  # pace back and forth
+            d = (t * p["speed"]) % (2 * L)
+            d = d if d <= L else 2 * L - d
         return a + (b - a) * d / L
 
     def raycast(self, x: float, y: float, ang: np.ndarray, rmax: float = 10.0) -> np.ndarray:
