@@ -18,7 +18,9 @@ EPILOG = """\
 examples:
   homebot graph missions/demo.yaml                      # Mermaid, paste into a GitHub comment
   homebot graph missions/demo.yaml --format dot | dot -Tsvg > demo.svg
-  homebot graph missions/demo.yaml --format dot -o demo.dot"""
+  homebot graph missions/demo.yaml --format dot -o demo.dot
+  homebot run missions/demo.yaml --backend dry --trace t.jsonl
+  homebot graph missions/demo.yaml --trace t.jsonl      # states the run entered, coloured"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -27,6 +29,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("file", metavar="FILE", help="the mission file")
     parser.add_argument("--format", choices=("mermaid", "dot"), default="mermaid", help="output format (mermaid)")
     parser.add_argument("-o", "--output", metavar="PATH", help="write to PATH instead of stdout")
+    parser.add_argument("--trace", metavar="FILE", help="colour the states a run entered (a `homebot run --trace` file)")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -38,7 +41,12 @@ def run(args: argparse.Namespace) -> int:
     except SourceErrors as exc:
         print(exc.render(), file=sys.stderr)
         return status.FAILURE
-    text = render(mf, args.format)
+    events = None
+    if args.trace:
+        from engine.trace import read_trace
+
+        events = read_trace(args.trace)
+    text = render(mf, args.format, events)
     if args.output:
         Path(args.output).write_text(text, encoding="utf-8")
     else:

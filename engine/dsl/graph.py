@@ -205,8 +205,9 @@ def _q(text: str) -> str:
     return text.replace("\\", "\\\\").replace('"', '\\"')
 
 
-def to_dot(graph: Graph) -> str:
+def to_dot(graph: Graph, visited: dict[str, str] | None = None) -> str:
     """Graphviz DOT; clusters for machines and composites (render with ``dot -Tsvg``)."""
+    visited = visited or {}
     lines = [f'digraph "{_q(graph.title)}" {{', "  compound=true;", "  rankdir=TB;",
              '  node [fontname="Helvetica", fontsize=11];', '  edge [fontname="Helvetica", fontsize=9];']
     styles = {"machine": "rounded", "include": "rounded,dashed", "sequence": "rounded,filled",
@@ -218,6 +219,9 @@ def to_dot(graph: Graph) -> str:
             lines.append(f'{indent}{n.id} [shape=point, width=0.12, label=""];')
         elif n.kind == "outcome":
             lines.append(f'{indent}{n.id} [shape=ellipse, style=filled, fillcolor="#f2f2f2", '
+                         f'label="{_q(n.label)}"];')
+        elif n.id in visited:
+            lines.append(f'{indent}{n.id} [shape=box, style="rounded,filled", fillcolor="{_colour(visited[n.id])}", '
                          f'label="{_q(n.label)}"];')
         else:
             lines.append(f'{indent}{n.id} [shape=box, style=rounded, label="{_q(n.label)}"];')
@@ -231,6 +235,8 @@ def to_dot(graph: Graph) -> str:
             lines.append(f"{indent}subgraph cluster_{c.id} {{")
             inner = indent + "  "
             extra = f', fillcolor="{fills[c.kind]}"' if c.kind in fills else ""
+            if c.id in visited:
+                extra = f', color="{_colour(visited[c.id])}", penwidth=3'
             lines.append(f'{inner}label="{_q(c.label)}"; style="{styles.get(c.kind, "rounded")}"{extra};')
         for n in c.nodes:
             node(n, inner)
@@ -251,7 +257,7 @@ def to_dot(graph: Graph) -> str:
     return "\n".join(lines) + "\n"
 
 
-def to_mermaid(graph: Graph) -> str:
+def to_mermaid(graph: Graph, visited: dict[str, str] | None = None) -> str:
     """Mermaid ``stateDiagram-v2``: machines and composites are composite states (GitHub renders it).
 
     Idiomatic Mermaid: an edge into a composite points at the composite and its first child is
@@ -307,6 +313,16 @@ def to_mermaid(graph: Graph) -> str:
         src, dst = alias.get(e.src, e.src), alias.get(e.dst, e.dst)
         lines.append(f"  {src} --> {dst}" + (f" : {label(e.label)}" if e.label else ""))
     lines.append("  classDef outcome fill:#f2f2f2,stroke:#888")
+    if visited:
+        groups: dict[str, list[str]] = {}
+        for nid, st in visited.items():
+            groups.setdefault({"succeeded": "ok", "halted": "halted", "running": "running"}.get(st, "bad"),
+                              []).append(nid)
+        fills = {"ok": _COLOURS["succeeded"], "halted": _COLOURS["halted"], "running": _COLOURS["running"],
+                 "bad": _FAILED}
+        for cls, ids in sorted(groups.items()):
+            lines.append(f"  classDef {cls} fill:{fills[cls]}")
+            lines.append(f"  class {','.join(sorted(ids))} {cls}")
     return "\n".join(lines) + "\n"
 
 
@@ -316,10 +332,49 @@ def _nodes(c: Cluster):
         yield from _nodes(sub)
 
 
-def render(mf: MissionFile, fmt: str) -> str:
-    """``mermaid`` or ``dot`` text of a validated mission file."""
+def visited_ids(graph: Graph, events: list[dict]) -> dict[str, str]:
+    """Graph node ids of the states a trace entered -> their last status (``running`` if none).
+
+    A trace path is ``<root>/<state>/<child>...``; a graph id is the same names joined by ``__``
+    (task-queue traces carry the task id, ``<queue>/t2/<kind>/...``, which maps to cluster ``t1``).
+    """
+    known: set[str] = set()
+
+    def collect(c: Cluster) -> None:
+        known.add(c.id)
+        known.update(n.id for n in c.nodes if n.kind != "entry")
+        for sub in c.clusters:
+            collect(sub)
+
+    collect(graph.root)
+    found: dict[str, str] = {}
+    for e in events:
+        if e.get("event") not in ("enter", "exit", "halt"):
+            continue
+        parts = str(e.get("path", "")).split("/")[1:]
+        if graph.root.kind == "queue" and len(parts) >= 2 and parts[0][1:].isdigit():
+            parts = [f"t{int(parts[0][1:]) - 1}"] + parts[2:]
+        nid = _ident(tuple(parts))
+        if parts and nid in known:
+            found[nid] = e.get("status") or "running"
+    return found
+
+
+def render(mf: MissionFile, fmt: str, events: list[dict] | None = None) -> str:
+    """``mermaid`` or ``dot`` text of a validated mission file; with a trace's ``events``, the
+    states the run entered are coloured by how they last ended (green success, red failure,
+    orange halted)."""
     graph = build_graph(mf)
-    return to_mermaid(graph) if fmt == "mermaid" else to_dot(graph)
+    visited = visited_ids(graph, events) if events else {}
+    return to_mermaid(graph, visited) if fmt == "mermaid" else to_dot(graph, visited)
+
+
+_COLOURS = {"succeeded": "#c8f0c8", "halted": "#ffe0b3", "running": "#d9e8ff"}
+_FAILED = "#f8c8c8"
+
+
+def _colour(status: str) -> str:
+    return _COLOURS.get(status, _FAILED)
 
 
 __all__ = ["Graph", "build_graph", "render", "to_dot", "to_mermaid"]

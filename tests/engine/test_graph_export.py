@@ -60,3 +60,17 @@ def test_dot_output_is_accepted_by_graphviz(path: Path) -> None:
     (mf,) = validate(path)
     done = subprocess.run(["dot", "-Tsvg"], input=render(mf, "dot"), capture_output=True, text=True)
     assert done.returncode == 0, done.stderr
+
+
+def test_trace_overlay_colours_what_the_run_entered(tmp_path: Path) -> None:
+    from engine.cli import main
+    from engine.trace import read_trace
+
+    trace = tmp_path / "t.jsonl"
+    assert main(["run", str(ROOT / "missions/golden/g07_retry.yaml"), "--backend", "dry", "--trace", str(trace)]) == 0
+    (mf,) = validate(ROOT / "missions/golden/g07_retry.yaml")
+    mermaid = render(mf, "mermaid", read_trace(trace))
+    assert "  class open_door,open_door__pull bad" in mermaid  # ran out of attempts
+    assert "  class give_up,grasp,grasp__status_queue ok" in mermaid
+    dot = render(mf, "dot", read_trace(trace))
+    assert 'give_up [shape=box, style="rounded,filled", fillcolor="#c8f0c8"' in dot
