@@ -245,13 +245,17 @@ class ArmKinematics:
         s0, s1_, s2_, s3, s4, s5 = sth
         found: list[tuple[float, list[float]]] = []
         atan2, cos, sin = math.atan2, math.cos, math.sin
+        last_t1 = None
         for t1, x1, x2, pitch in self._arm_branches(X, Y, Z, sth):
             # M = Ry(-pitch) Rz(-t1) W : the wrist's roll-pitch-roll, eq. (7)/(10)
-            c1, s1 = cos(t1), sin(t1)
-            b11 = c1 * w11 + s1 * w21
-            b13 = c1 * w13 + s1 * w23
-            m21 = -s1 * w11 + c1 * w21
-            m23 = -s1 * w13 + c1 * w23
+            if t1 != last_t1:  # branches come grouped by yaw; Rz(-t1) W is shared within a group
+                last_t1 = t1
+                c1, s1 = cos(t1), sin(t1)
+                b11 = c1 * w11 + s1 * w21
+                b12 = c1 * w12 + s1 * w22
+                b13 = c1 * w13 + s1 * w23
+                m21 = -s1 * w11 + c1 * w21
+                m23 = -s1 * w13 + c1 * w23
             cp, sp = cos(pitch), sin(pitch)
             m11 = cp * b11 - sp * w31
             m13 = cp * b13 - sp * w33
@@ -259,13 +263,12 @@ class ArmKinematics:
             m33 = sp * b13 + cp * w33
             sb = math.hypot(m13, m23)
             if sb > SINGULAR_EPS:
-                b12 = c1 * w12 + s1 * w22
                 m32 = sp * b12 + cp * w32
                 b = atan2(sb, m33)  # = arccos(R33), better conditioned near 0 and pi
                 wrists = ((atan2(m23, m13), b, atan2(m32, -m31)), (atan2(-m23, -m13), -b, atan2(-m32, m31)))
             else:
                 wrists = self._singular_wrist(m11, m21, m33, sb, s3, s5)
-            t1 = t1 + TWO_PI * round((s0 - t1) / TWO_PI)
+            t1w = t1 + TWO_PI * round((s0 - t1) / TWO_PI)
             for wa, wb, wc in wrists:
                 # fast path: already the representative nearest the seed and within limits
                 if not (-PI <= wa - s3 <= PI and lo3 <= wa <= hi3):
@@ -280,8 +283,8 @@ class ArmKinematics:
                     wc = _wrap_near(wc, s5, lo5, hi5)
                     if wc is None:
                         continue
-                d = (t1 - s0) ** 2 + (x1 - s1_) ** 2 + (x2 - s2_) ** 2 + (wa - s3) ** 2 + (wb - s4) ** 2 + (wc - s5) ** 2
-                found.append((d, [t1, x1, x2, wa, wb, wc]))
+                d = (t1w - s0) ** 2 + (x1 - s1_) ** 2 + (x2 - s2_) ** 2 + (wa - s3) ** 2 + (wb - s4) ** 2 + (wc - s5) ** 2
+                found.append((d, [t1w, x1, x2, wa, wb, wc]))
         if not found:
             return []
         if len(found) > 1:
