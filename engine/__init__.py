@@ -29,5 +29,8 @@ states or its own outcomes; ``Parallel`` of machines gives the per-body-part mac
 the factory builds. The runner calls ``setup`` once (paths, scopes, tracer), then ``tick``.
 Modules: ``node`` (status model, SkillNode), ``bt``, ``fsm``, ``blackboard`` (scopes, remaps,
 types), ``clock``, ``runner``, ``task_queue``, ``trace`` (JSON Lines schema v1), ``expr`` (the
-safe condition language), ``builtin_skills``, ``dry`` (the no-hardware backend).
+safe condition language), ``builtin_skills``, ``async_skill`` (``AsyncSkill``: a skill written
+as straight-line ``async def run()``, stepped once per tick), ``dry`` (the no-hardware backend),
+``testing`` (probe leaves with a lifecycle journal, ``stub`` to substitute scripted leaves for
+named skills, ``tick``/``runner_for``).
 """
