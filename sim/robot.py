@@ -509,7 +509,9 @@ class SimSuction:
         nozzle = self.r.link_pose(self.frame)[:3, 3]
         best = None
         for bid in self.r.movable_bodies():
-            pts = self.r.pc.getClosestPoints(self.r.body, bid, 0.012, linkIndexA=self.link)
+            # touching: within 3 mm of the nozzle's finger, near the nozzle (4 cm around its frame:
+            # the finger is a primitive box, the real nozzle a cup on its tip)
+            pts = self.r.pc.getClosestPoints(self.r.body, bid, 0.003, linkIndexA=self.link)
             for c in pts:
                 d = math.dist(c[6], nozzle)
                 if d < 0.04 and (best is None or d < best[0]):
