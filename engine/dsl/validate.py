@@ -116,9 +116,15 @@ class Validator:
 
     def __init__(self, skills: dict[str, type[Skill]] | None = None) -> None:
         if skills is None:
+            from engine.errors import HomebotError
             from engine.registry import skills as registered
 
-            skills = registered()
+            try:
+                skills = registered()
+            except ImportError as exc:  # a skill plug-in whose module does not import
+                raise HomebotError(f"a skill plug-in could not be loaded: {exc}",
+                                   hint="fix or uninstall that plug-in; `pip install -e .` refreshes entry points",
+                                   reference="plugin-import") from exc
         self.skills = skills
         self.problems: list[SourceProblem] = []
         self._files: dict[Path, MissionFile | None] = {}
