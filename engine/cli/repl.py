@@ -1,0 +1,297 @@
+"""``homebot repl``: type commands, see their clauses and tasks, run them on a robot.
+
+Each line is a GPSR command (parsed by :mod:`engine.language`) or a REPL command (``:help``).
+A parsed command's tasks go to a task queue (:class:`engine.task_queue.TaskQueue`) that a
+runner ticks in a background thread, on the chosen backend, each task through its machine
+``missions/tasks/<kind>.yaml``. A task kind without a machine file is reported plainly and the
+sentence is not queued: nothing is pretended. An unparseable line shows where it failed and the
+closest names, and the REPL carries on.
+
+Line editing, tab completion of the arena's names and a history kept between sessions (in
+``$XDG_STATE_HOME/homebot/history``, default ``~/.local/state/homebot/history``) come from
+readline when standard input is a terminal; from a pipe, lines are read one by one.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import threading
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+from engine.errors import HomebotError
+
+SUMMARY = "type commands, see their tasks, run them on a robot"
+
+HELP = """\
+Type a command, e.g. "go to the kitchen then find a cup and take it and bring it to me".
+Its clauses and tasks are shown and the tasks are queued for the robot.
+  :help            this text
+  :tasks           the queue: running, pending and finished tasks
+  :pause           start no new task (the running one goes on); :resume to go on
+  :cancel          halt the running task (the robot stops, the skills clean up)
+  :clear           drop the pending tasks
+  :wait [SECONDS]  wait until the queue has nothing left to do (for scripts)
+  :arena FILE      parse with another arena file from now on
+  :quit            leave (Ctrl-D too)
+Tab completes rooms, locations, objects, names and categories."""
+
+COMMANDS = (":help", ":tasks", ":pause", ":resume", ":cancel", ":clear", ":wait", ":arena", ":quit")
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--arena", metavar="FILE", help="arena YAML to parse with (default: the simulated home's)")
+    parser.add_argument("--backend", default=None,
+                        help="backend that runs the queue: sim (default when installed) or dry")
+    parser.add_argument("--robot", default="hsr", help="robot for the sim backend (default hsr)")
+    parser.add_argument("--world", default=None, help="world for the sim backend (default apartment)")
+    parser.add_argument("--tasks", metavar="DIR", default=None,
+                        help="folder of task machines <kind>.yaml (default missions/tasks)")
+
+
+def history_path() -> Path:
+    base = os.environ.get("XDG_STATE_HOME") or os.path.join(os.path.expanduser("~"), ".local", "state")
+    return Path(base) / "homebot" / "history"
+
+
+def default_tasks_dir() -> Path:
+    return Path(str(resources.files("missions").joinpath("tasks")))
+
+
+class Session:
+    """The REPL's state: the language front end, the queue and the thread that runs it."""
+
+    def __init__(self, arena: str | None, backend: str, robot: str, world: str | None, out: Any,
+                 tasks: str | None = None) -> None:
+        from engine.language import front_end
+
+        self.tasks_dir = Path(tasks) if tasks else default_tasks_dir()
+        self.arena_path = arena
+        self.front = front_end(arena)
+        self.backend_name = backend
+        self.robot = robot
+        self.world = world
+        self.out = out
+        self.queue: Any = None
+        self.runner: Any = None
+        self.backend: Any = None
+        self.thread: threading.Thread | None = None
+        self.enqueued_at = 0  # runner tick of the last append; the queue applies it a tick later
+
+    # -- the queue ----------------------------------------------------------------------------
+    def missing_machines(self, kinds: list[str]) -> list[str]:
+        folder = self.tasks_dir
+        return sorted({k for k in kinds if not (folder / f"{k}.yaml").exists()})
+
+    def _start_queue(self) -> None:
+        from engine.dsl.build import task_factory
+        from engine.registry import backend_factory
+        from engine.runner import Runner
+        from engine.task_queue import TaskQueue
+
+        self.backend = backend_factory(self.backend_name)(robot=self.robot, world=self.world, seed=0)
+        self.queue = TaskQueue(task_factory(self.tasks_dir), keep_alive=True, policy="skip")
+        self.runner = Runner(self.queue, backend=self.backend, realtime=True)
+        self.thread = threading.Thread(target=self._run, name="homebot-queue", daemon=True)
+        self.thread.start()
+
+    def _run(self) -> None:
+        try:
+            self.runner.run()
+        except Exception as exc:  # noqa: BLE001 - shown in the REPL, which carries on
+            self.out.print(f"[red]queue stopped: {type(exc).__name__}: {exc}[/red]")
+
+    def enqueue(self, understanding: Any) -> None:
+        kinds = [s["kind"] for s in understanding.steps]
+        missing = self.missing_machines(kinds)
+        if missing:
+            self.out.print(
+                f"not queued: no task machine for {', '.join(missing)} "
+                f"({self.tasks_dir / (missing[0] + '.yaml')} does not exist yet); nothing was run", markup=False)
+            return
+        if self.queue is None:
+            self._start_queue()
+        self.queue.extend(understanding.tasks())
+        self.enqueued_at = self.runner.ticks
+        self.out.print(f"queued {len(kinds)} task{'s' if len(kinds) != 1 else ''} on the {self.backend_name} backend")
+
+    def show_tasks(self) -> None:
+        if self.queue is None:
+            self.out.print("no task queued yet")
+            return
+        snap = self.queue.snapshot()
+        state = "paused" if snap.paused else "running"
+        self.out.print(f"queue ({state}, policy {snap.policy}):")
+        for rec in snap.records:
+            self.out.print(f"  done     {rec.task.brief()}  -> {rec.outcome}" + (f" ({rec.note})" if rec.note else ""))
+        if snap.current is not None:
+            self.out.print(f"  running  {snap.current.brief()}" + (f"  [{snap.current_path}]" if snap.current_path else ""))
+        for task in snap.pending:
+            self.out.print(f"  pending  {task.brief()}")
+        if not (snap.records or snap.current or snap.pending):
+            self.out.print("  (empty)")
+
+    def control(self, op: str) -> None:
+        if self.queue is None:
+            self.out.print("no task queued yet")
+            return
+        getattr(self.queue, op)()
+        self.out.print({"pause": "paused: no new task starts", "resume": "resumed",
+                        "cancel": "cancelling the running task", "clear": "pending tasks dropped"}[op])
+
+    def wait(self, seconds: float) -> None:
+        """Block the prompt until the queue is idle (wall time; the robot's time runs in the queue)."""
+        import time
+
+        if self.queue is None:
+            self.out.print("no task queued yet")
+            return
+        deadline = time.monotonic() + seconds
+        while time.monotonic() < deadline:
+            snap = self.queue.snapshot()
+            settled = self.runner.ticks >= self.enqueued_at + 2 or not self.thread.is_alive()
+            if settled and snap.current is None and not snap.pending and not snap.inbox:
+                self.out.print("queue idle")
+                return
+            time.sleep(0.02)
+        self.out.print(f"still busy after {seconds:g} s")
+
+    def close(self) -> None:
+        if self.runner is not None:
+            self.runner.cancel("repl closed")
+        if self.thread is not None:
+            self.thread.join(timeout=5)
+        if self.backend is not None:
+            self.backend.close()
+
+    # -- one line -----------------------------------------------------------------------------
+    def handle(self, line: str) -> bool:
+        """Act on one line; False to leave."""
+        from engine.language.render import Renderer
+
+        line = line.strip()
+        if not line or line.startswith("#"):
+            return True
+        if line.startswith(":"):
+            word, _, rest = line.partition(" ")
+            if word in (":quit", ":q", ":exit"):
+                return False
+            if word == ":help":
+                self.out.print(HELP, markup=False)
+            elif word == ":tasks":
+                self.show_tasks()
+            elif word in (":pause", ":resume", ":cancel", ":clear"):
+                self.control(word[1:])
+            elif word == ":wait":
+                self.wait(float(rest) if rest.strip() else 600.0)
+            elif word == ":arena":
+                self.switch_arena(rest.strip())
+            else:
+                from engine.registry import unknown_name_hint
+
+                self.out.print(f"unknown command {word!r}; {unknown_name_hint(word, set(COMMANDS), 'commands')}",
+                               markup=False)
+            return True
+        u = self.front.understand(line)
+        Renderer(self.out).show(u)
+        if u.ok:
+            self.enqueue(u)
+        return True
+
+    def switch_arena(self, path: str) -> None:
+        from engine.language import front_end
+
+        if not path:
+            self.out.print("usage: :arena FILE", markup=False)
+            return
+        try:
+            self.front = front_end(path)
+        except HomebotError as exc:
+            self.out.print(exc.render(), markup=False)
+            return
+        self.arena_path = path
+        a = self.front.arena
+        self.out.print(f"arena {path}: {len(a.rooms)} rooms, {len(a.locations)} locations, {len(a.objects)} objects, "
+                       f"{len(a.names)} names", markup=False)
+
+
+def _readline_setup(session: Session) -> Any:
+    try:
+        import readline
+    except ImportError:  # pragma: no cover - no readline on this platform
+        return None
+    from engine.language.completion import Completer
+
+    def completer_for() -> Completer:
+        return Completer(session.front.arena.all_names(), COMMANDS)
+
+    state: dict[str, Any] = {"completer": completer_for(), "front": session.front, "matches": []}
+
+    def complete(text: str, index: int) -> str | None:
+        if index == 0:
+            if state["front"] is not session.front:  # :arena switched
+                state["completer"], state["front"] = completer_for(), session.front
+            before = readline.get_line_buffer()[: readline.get_endidx()]
+            state["matches"] = state["completer"].complete(before, text)
+        matches = state["matches"]
+        return matches[index] if index < len(matches) else None
+
+    readline.set_completer(complete)
+    readline.set_completer_delims(" \t\n")
+    readline.parse_and_bind("tab: complete")
+    path = history_path()
+    try:
+        readline.read_history_file(path)
+    except OSError:
+        pass
+    readline.set_history_length(1000)
+    return readline
+
+
+def _save_history(readline: Any) -> None:
+    if readline is None:
+        return
+    path = history_path()
+    try:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        readline.write_history_file(path)
+    except OSError:
+        pass
+
+
+def _default_backend() -> str:
+    from engine.registry import names
+
+    return "sim" if "sim" in names("homebot.backends") else "dry"
+
+
+def run(args: argparse.Namespace) -> int:
+    from rich.console import Console
+
+    out = Console(highlight=False, soft_wrap=True)
+    session = Session(args.arena, args.backend or _default_backend(), args.robot, args.world, out, args.tasks)
+    interactive = sys.stdin.isatty()
+    readline = _readline_setup(session)
+    if interactive:
+        out.print(f"homebot repl: arena {session.front.arena.source}, backend {session.backend_name}. "
+                  "Type :help, Tab completes names, Ctrl-D leaves.", markup=False)
+    try:
+        while True:
+            try:
+                line = input("homebot> " if interactive else "")
+            except EOFError:
+                break
+            except KeyboardInterrupt:
+                out.print("")
+                continue
+            if readline is not None and not interactive and line.strip():
+                readline.add_history(line)
+            if not session.handle(line):
+                break
+    finally:
+        _save_history(readline)
+        session.close()
+    return 0
