@@ -295,3 +295,52 @@ def test_zero_offsets_reduce_to_paper_equations():
             assert match, f"paper solution {ref} missing from {ours}"
             checked += 1
     assert checked > 100
+
+
+def test_msr1_elbow_up_branch_is_paper_eq_9_to_11():
+    """MSR-1's dimensions put the shoulder on the yaw axis, so eq. (9)-(11) apply as printed."""
+    k = kin("msr1")
+    h, dl, du, dw = 0.64, 0.34, 0.30, 0.16
+    rng = np.random.default_rng(11)
+    checked = 0
+    for _ in range(200):
+        q = np.array([rng.uniform(-3, 3), rng.uniform(-1.5, 2.5), rng.uniform(0.1, 2.6),
+                      rng.uniform(-3, 3), rng.uniform(0.1, 1.9), rng.uniform(-3, 3)])
+        T = k.fk(q)
+        Tp = np.linalg.inv(Ttr(0, 0, h)) @ T @ Rz(-math.pi)  # the paper's chain has no shoulder height or palm flip
+        x, y, z = (Tp @ Ttr(0, 0, -dw))[:3, 3]  # (3)
+        t1 = math.atan2(y, x)  # (4)
+        D2 = x * x + y * y + z * z
+        t2 = math.pi / 2 - math.acos((dl**2 + D2 - du**2) / (2 * dl * math.sqrt(D2))) - math.atan2(z, math.hypot(x, y))  # (9)
+        t3 = math.acos((D2 - dl**2 - du**2) / (2 * dl * du))
+        R = Ttr(0, 0, -du) @ Ry(-t3) @ Ttr(0, 0, -dl) @ Ry(-t2) @ Rz(-t1) @ Tp @ Ttr(0, 0, -dw)  # (10)
+        ref = np.array([t1, t2, t3, math.atan2(R[1, 2], R[0, 2]), math.acos(R[2, 2]), math.atan2(R[2, 1], -R[2, 0])])  # (11)
+        lo, hi = k.limits
+        if not ((ref[1:] >= lo[1:]) & (ref[1:] <= hi[1:])).all():
+            continue
+        sols = k.ik(T, seed=q)
+        assert any(np.allclose(np.cos(s - ref), 1.0, atol=1e-12) for s in sols), (ref, sols)
+        checked += 1
+    assert checked > 100
+
+
+@pytest.mark.parametrize("name,front_edge", [("hsr", 0.215), ("msr1", 0.25)])
+def test_grasp_heights_from_floor_to_shelf_are_reachable_beyond_the_base(name, front_edge):
+    """Every height from 0.05 m to 1.2 m (MSR-1) / 1.0 m (HSR) has a top or a front grasp
+    reachable in front of the base's edge: the base closes any remaining distance."""
+    k = kin(name)
+    top = np.array([[-1.0, 0, 0], [0, 1.0, 0], [0, 0, -1.0]])  # palm z pointing down
+    front = np.array([[0, 0, 1.0], [0, -1.0, 0], [1.0, 0, 0]])  # palm z pointing forward
+    top_z = 1.2 if name == "msr1" else 1.0
+    for z in np.linspace(0.05, top_z, 24):
+        ok = False
+        for x in np.linspace(front_edge + 0.05, front_edge + 0.45, 17):
+            for R in (top, front):
+                T = np.eye(4)
+                T[:3, :3], T[:3, 3] = R, (x, 0.0, z)
+                if k.ik(T):
+                    ok = True
+                    break
+            if ok:
+                break
+        assert ok, f"nothing reaches z = {z:.2f}"
