@@ -51,6 +51,8 @@ LIMIT_EPS = 1e-9
 """Joint values this far outside a limit (rounding) are clamped onto it, not rejected."""
 SINGULAR_EPS = 1e-10
 """sin(theta4) below this is the wrist singularity (error of ignoring it <= this, per radian)."""
+NEAR_SINGULAR = 1e-3
+"""Below this sin(theta4) the wrist's second roll is solved from the first (see ``ik``)."""
 BATCH_CHUNK = 4096
 
 
@@ -262,10 +264,19 @@ class ArmKinematics:
             m31 = sp * b11 + cp * w31
             m33 = sp * b13 + cp * w33
             sb = math.hypot(m13, m23)
-            if sb > SINGULAR_EPS:
+            if sb > NEAR_SINGULAR:
                 m32 = sp * b12 + cp * w32
                 b = atan2(sb, m33)  # = arccos(R33), better conditioned near 0 and pi
                 wrists = ((atan2(m23, m13), b, atan2(m32, -m31)), (atan2(-m23, -m13), -b, atan2(-m32, m31)))
+            elif sb > SINGULAR_EPS:
+                # near the singularity theta3 and theta5 from eq. (8) carry errors ~ eps / sin(theta4)
+                # that do not cancel; take theta3 from eq. (8) and theta5 from what is left of M
+                a = atan2(m23, m13)
+                b = atan2(sb, m33)
+                c3, s3_, c4, s4_ = cos(a), sin(a), cos(b), sin(b)
+                n11 = c4 * (c3 * m11 + s3_ * m21) - s4_ * m31
+                n21 = -s3_ * m11 + c3 * m21
+                wrists = ((a, b, atan2(n21, n11)), (a + PI, -b, atan2(-n21, -n11)))
             else:
                 wrists = self._singular_wrist(m11, m21, m33, sb, s3, s5)
             t1w = t1 + TWO_PI * round((s0 - t1) / TWO_PI)
@@ -339,6 +350,15 @@ class ArmKinematics:
         b = np.arctan2(sb, m33)
         a1, c1w = np.arctan2(m23, m13), np.arctan2(m32, -m31)
         a2, c2w = np.arctan2(-m23, -m13), np.arctan2(-m32, m31)
+        near = (sb <= NEAR_SINGULAR) & (sb > SINGULAR_EPS)
+        if near.any():  # theta5 from what theta3 and theta4 leave of M (see ik)
+            an, bn = a1[near], b[near]
+            c3, s3, c4, s4 = np.cos(an), np.sin(an), np.cos(bn), np.sin(bn)
+            n11 = c4 * (c3 * m11[near] + s3 * m21[near]) - s4 * m31[near]
+            n21 = -s3 * m11[near] + c3 * m21[near]
+            c1w[near] = np.arctan2(n21, n11)
+            a2[near] = an + math.pi
+            c2w[near] = np.arctan2(-n21, -n11)
         ok2 = ok.copy()
         sing = sb <= SINGULAR_EPS
         if sing.any():

@@ -344,3 +344,24 @@ def test_grasp_heights_from_floor_to_shelf_are_reachable_beyond_the_base(name, f
             if ok:
                 break
         assert ok, f"nothing reaches z = {z:.2f}"
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_round_trip_near_the_wrist_singularity(name):
+    """theta4 from 1e-12 to 1e-2: eq. (8)'s rolls alone would be off by ~eps/sin(theta4) (1e-6 at
+    1e-10); the second roll is solved from the first, so every solution stays within 1e-9."""
+    k = kin(name)
+    rng = np.random.default_rng(13)
+    lo, hi = k.limits
+    Q = rng.uniform(lo, hi, size=(400, k.n))
+    Q[:, 4] = np.logspace(-12, -2, 400) * rng.choice([-1.0, 1.0], 400)
+    T = k.fk_batch(Q)
+    for q, t in zip(Q, T):
+        sols = k.ik(t, seed=q)
+        assert sols
+        for s in sols:
+            dp, dr = pose_error(k.fk(s), t)
+            assert dp < TOL and dr < TOL
+    qb, ok = k.ik_batch(T, seeds=Q)
+    dp, dr = pose_error(k.fk_batch(qb), T)
+    assert ok.all() and dp.max() < TOL and dr.max() < TOL
