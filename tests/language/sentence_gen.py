@@ -298,3 +298,110 @@ class Generator:
         n, loc, r = self.pick(self.names), self.pick(self.locs), self.pick(self.rooms)
         return (f"meet {n} at the {loc} then {self.pick(FIND)} them in the {r}",
                 [{"kind": "meetNameAtLocThenFindInRm", "args": {"name": n, "location": loc, "room": r}}])
+
+
+# ---- GPSRCmdGen 2016-2019 (gpsr-language.md §2) ---------------------------------------------------
+POLITE = ["Please", "Could you", "Robot please", "Could you please"]
+GO19 = ["go", "navigate"]
+FIND19 = ["find", "locate", "look for"]
+TAKE19 = ["take", "grasp", "get", "pick up"]
+PLACE19 = ["put", "place"]
+DELIVER19 = ["bring", "give", "deliver"]
+GUIDE19 = ["guide", "escort", "lead"]
+MEET19 = ["meet", "contact"]
+GENDERS = ["man", "woman", "boy", "girl"]
+POSES19 = ["sitting", "standing", "lying down"]
+GESTURES19 = ["waving", "raising their left arm", "pointing to the right"]
+TALK19 = ["something about yourself", "the time", "what day is today", "the day of the week", "a joke"]
+
+
+class Generator2019(Generator):
+    """Commands in the 2019 grammar's surface: polite prefixes, serial commas, one clause each."""
+
+    def sep(self) -> str:
+        return self.pick([", and", " and", ","])
+
+    def person(self) -> tuple[str, dict]:
+        k = self.rng.randrange(3)
+        if k == 0:
+            g = self.pick(GENDERS)
+            return f"{art(g)} {g}", {"gender": g}
+        if k == 1:
+            p = self.pick(POSES19)
+            return f"a person {p}", {"pose": p}
+        g = self.pick(GESTURES19)
+        return f"a person {g}", {"gesture": g}
+
+    def sample(self) -> Sample:
+        kind = self.pick([m[3:] for m in dir(self) if m.startswith("g19")])
+        text, args, real = getattr(self, "g19" + kind)()
+        if self.rng.random() < 0.43:
+            text = f"{self.pick(POLITE)} {text}"
+        text = text[0].upper() + text[1:]
+        return Sample(text, [{"kind": real, "args": args}])
+
+    def g19_goRoomFindPrsAndTalk(self):
+        r = self.pick(self.rooms)
+        p, a = self.person()
+        if self.rng.random() < 0.5:
+            t = self.pick(TALK19)
+            return (f"{self.pick(GO19)} to the {r}{self.sep()} {self.pick(FIND19)} {p}{self.sep()} tell {t}",
+                    {"room": r, **a, "talk": t}, "goRoomFindPrsAndTalk")
+        q = self.pick(QUESTION)
+        return (f"{self.pick(GO19)} to the {r}{self.sep()} {self.pick(FIND19)} {p}{self.sep()} answer a {q}",
+                {"room": r, **a, "question": q}, "goRoomFindPrsAndTalk")
+
+    def g19_findObjInRoom(self):
+        o, r = self.pick(self.objs), self.pick(self.rooms)
+        return f"{self.pick(FIND19)} the {o} in the {r}", {"object": o, "room": r}, "findObjInRoom"
+
+    def g19_findThreeCatInRoom(self):
+        c, r = self.pick(self.cats_pl), self.pick(self.rooms)
+        return (f"{self.pick(FIND19)} three {c} in the {r}", {"count": "three", "category": c, "room": r},
+                "findThreeCatInRoom")
+
+    def g19_takeObjFromPlcmtAndPlace(self):
+        o, p1, p2 = self.pick(self.objs), self.pick(self.plcmts), self.pick(self.plcmts)
+        return (f"{self.pick(TAKE19)} the {o} from the {p1}{self.sep()} {self.pick(PLACE19)} it on the {p2}",
+                {"object": o, "from": p1, "on": p2}, "takeObjFromPlcmtAndPlace")
+
+    def g19_bringMeObj(self):
+        o = self.pick(self.objs)
+        return f"{self.pick(BRING)} me the {o}", {"object": o}, "bringMeObj"
+
+    def g19_goPlcmtFindObjAndDeliver(self):
+        loc, o, n, at = self.pick(self.locs), self.pick(self.objs), self.pick(self.names), self.pick(self.locs)
+        return (f"{self.pick(GO19)} to the {loc}{self.sep()} {self.pick(FIND19)} the {o}{self.sep()} "
+                f"{self.pick(DELIVER19)} it to {n} at the {at}",
+                {"location": loc, "object": o, "name": n, "at": at}, "goPlcmtFindObjAndDeliver")
+
+    def g19_goBeacMeetNameAndGuide(self):
+        loc, n = self.pick(self.locs), self.pick(self.names)
+        dest, _ = self.place("to")
+        return (f"{self.pick(GO19)} to the {loc}{self.sep()} {self.pick(MEET19)} {n}{self.sep()} "
+                f"{self.pick(GUIDE19)} {self.pick(['him', 'her'])} to the {dest}",
+                {"location": loc, "name": n, "to": dest}, "goBeacMeetNameAndGuide")
+
+    def g19_guideNameToBeacYouFindAt(self):
+        n, loc = self.pick(self.names), self.pick(self.locs)
+        dest, _ = self.place("to")
+        return (f"{self.pick(GUIDE19)} {n} to the {dest}, you {self.pick(['may', 'can'])} find "
+                f"{self.pick(['him', 'her'])} at the {loc}", {"name": n, "to": dest, "location": loc},
+                "guideNameToBeacYouFindAt")
+
+    def g19_followNameIncomplete(self):
+        n = self.pick(self.names)
+        return f"follow {n}", {"name": n}, "followNameIncomplete"
+
+    def g19_bringMeObjCatIncomplete(self):
+        c = self.pick(self.cats_pl)
+        return f"{self.pick(BRING)} me the {c}", {"category": c}, "bringMeObjCatIncomplete"
+
+    def g19_countGenderInRoom(self):
+        g, r = self.pick(["men", "women", "boys", "girls"]), self.pick(self.rooms)
+        return f"tell me how many {g} are in the {r}", {"gender": g, "room": r}, "countGenderInRoom"
+
+    def g19_tellThreePropObjOnPlcmt(self):
+        c, k, p = self.pick(COMPARATIVE), self.pick(self.cats_pl), self.pick(self.plcmts)
+        return (f"tell me which are the three {c} {k} on the {p}",
+                {"count": "three", "property": c, "category": k, "on": p}, "tellThreePropObjOnPlcmt")

@@ -57,3 +57,20 @@ def test_every_expansion_ends_with_the_operator_for_counting_and_telling(arenas)
             steps = fe.understand(gen.command(kind).sentence).steps
             assert steps[-2] == {"kind": "navigate", "args": {"to": "operator"}}
             assert steps[-1]["kind"] == "say" and steps[-1]["args"]["to"] == "operator"
+
+
+@pytest.mark.parametrize("arena_name", ["apartment", "eindhoven2024"])
+def test_generated_2019_sentences(arena_name, arenas):
+    """The 2016-2019 surface (polite prefixes, serial commas) over two arenas."""
+    from sentence_gen import Generator2019
+
+    from engine.language import FrontEnd
+
+    fe = FrontEnd(arenas[arena_name], use_fallback=False)
+    gen = Generator2019(arenas[arena_name], seed=2019)
+    for _ in range(1000):
+        sample = gen.sample()
+        u = fe.understand(sample.sentence)
+        assert u.ok and (u.method, u.grammar) == ("grammar", "gpsrcmdgen"), (sample.sentence, u.as_json())
+        assert u.clauses == sample.clauses, sample.sentence
+        assert u.steps, sample.sentence
