@@ -125,7 +125,8 @@ class Builder:
             if isinstance(state, m.FallbackState):
                 return Fallback(name, kids, memory=state.memory)
             assert isinstance(state, m.ParallelState)
-            return Parallel(name, kids, success=state.policy.success, failure=state.policy.failure)
+            return Parallel(name, kids, success=state.policy.success, failure=state.policy.failure,
+                            memory=state.memory)
         (step, child), = m.children(state)
         inner_node = self.node(mf, child, path + (step,), decorated_name(child))
         if isinstance(state, m.RetryState):
@@ -133,7 +134,7 @@ class Builder:
         if isinstance(state, m.TimeoutState):
             return Timeout(name, inner_node, state.seconds)
         if isinstance(state, m.RepeatState):
-            return Repeat(name, inner_node, state.times)
+            return Repeat(name, inner_node, -1 if state.times == "forever" else state.times)
         if isinstance(state, m.InvertState):
             return Invert(name, inner_node)
         assert isinstance(state, m.ForceOutcomeState)

@@ -161,13 +161,14 @@ def _title(state: BaseModel) -> str:
     if isinstance(state, m.FallbackState):
         return "fallback" + ("" if state.memory else ", reactive")
     if isinstance(state, m.ParallelState):
-        return f"parallel, success {state.policy.success}, failure {state.policy.failure}"
+        return f"parallel, success {state.policy.success}, failure {state.policy.failure}" + (
+            "" if state.memory else ", reactive")
     if isinstance(state, m.RetryState):
         return f"retry x{state.attempts}"
     if isinstance(state, m.TimeoutState):
         return f"timeout {state.seconds:g} s"
     if isinstance(state, m.RepeatState):
-        return f"repeat x{state.times}"
+        return "repeat forever" if state.times == "forever" else f"repeat x{state.times}"
     if isinstance(state, m.InvertState):
         return "invert"
     if isinstance(state, m.ForceOutcomeState):

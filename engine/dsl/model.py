@@ -150,6 +150,7 @@ class ParallelState(_StateBase):
 
     parallel: list["State"] = Field(min_length=1)
     policy: ParallelPolicy = Field(default_factory=ParallelPolicy)
+    memory: bool = Field(True, description="true: a finished child keeps its result; false: re-tick it every tick")
 
 
 class RetryState(_StateBase):
@@ -167,10 +168,11 @@ class TimeoutState(_StateBase):
 
 
 class RepeatState(_StateBase):
-    """Run the child ``times`` times while it succeeds; fail on its first failure."""
+    """Run the child ``times`` times while it succeeds (``forever``: until it fails or is halted)."""
 
     repeat: "State"
-    times: int = Field(ge=1)
+    times: Union[Annotated[int, Field(ge=1)], Literal["forever"]] = Field(
+        description="how many successful runs, or `forever`")
 
 
 class InvertState(_StateBase):

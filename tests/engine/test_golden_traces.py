@@ -43,6 +43,7 @@ EXPECTED = {
     "g14_queue_skip": "failed",
     "g15_queue_retry": "failed",
     "g16_entry_exit_halt": "succeeded",
+    "g17_forever_reactive_parallel": "succeeded",
 }
 
 
@@ -127,6 +128,14 @@ def test_halt_runs_on_exit_actions_deepest_first() -> None:
     events, _, _ = run_traced(ROOT / "missions/golden/g16_entry_exit_halt.yaml")
     logs = [e["message"] for e in events if e["event"] == "log"]
     assert logs == ["mission starts", "walk left", "rounds machine left", "mission ends"]
+
+
+def test_reactive_parallel_rechecks_its_guard_and_halts_the_endless_repeat() -> None:
+    events, _, _ = run_traced(ROOT / "missions/golden/g17_forever_reactive_parallel.yaml")
+    guard = [e["status"] for e in _find(events, "watch/guard", "exit")]
+    assert guard == ["succeeded"] * 7 + ["failed"]  # re-ticked every tick until the alarm at 0.3 s
+    assert len(_find(events, "patrol/lap", "exit")) >= 3
+    assert {e["path"].rsplit("/", 1)[-1] for e in events if e["event"] == "halt"} >= {"patrol", "siren"}
 
 
 @pytest.mark.parametrize("stem, outcomes", [
