@@ -63,13 +63,27 @@ def scenarios(draw):
     return journal, root, draw(st.integers(1, 25))
 
 
+def check_structure(node: Node) -> None:
+    """After a tick: only a RUNNING node has RUNNING children, and a sequence, fallback or
+    machine has at most one."""
+    running = [c for c in node.children if c.status == RUNNING]
+    if node.status != RUNNING:
+        assert not running, f"{node.path} is {node.status} but {running[0].path} still runs"
+    if isinstance(node, (Sequence, Fallback, StateMachine)):
+        assert len(running) <= 1, f"{node.path} runs {[c.path for c in running]} at once"
+    for c in node.children:
+        check_structure(c)
+
+
 @settings(max_examples=300, deadline=None)
 @given(scenarios())
 def test_lifecycle_holds_in_any_tree(scenario):
     journal, root, n_ticks = scenario
     run = runner_for(root)
     for _ in range(n_ticks):
-        if run.step() != RUNNING:
+        status = run.step()
+        check_structure(root)
+        if status != RUNNING:
             break
     root.halt()
     assert all(node.status != RUNNING for node in root.walk())
