@@ -38,6 +38,8 @@ def run(args: argparse.Namespace) -> int:
     from engine.language import front_end
 
     fe = front_end(args.arena)
+    for warning in fe.arena.warnings:
+        print(warning, file=sys.stderr)
     all_ok = True
     render = None
     if not args.jsonl:

@@ -214,6 +214,8 @@ class Session:
             return
         self.arena_path = path
         a = self.front.arena
+        for warning in a.warnings:
+            self.out.print(warning, markup=False)
         self.out.print(f"arena {path}: {len(a.rooms)} rooms, {len(a.locations)} locations, {len(a.objects)} objects, "
                        f"{len(a.names)} names", markup=False)
 

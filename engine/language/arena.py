@@ -65,6 +65,7 @@ class Arena:
     model: ArenaModel
     source: str = "<arena>"
     key: str = field(default="", compare=False)
+    warnings: tuple[str, ...] = field(default=(), compare=False)
 
     @property
     def rooms(self) -> list[str]:
@@ -224,7 +225,24 @@ def parse_arena(text: str, source: str = "<arena>", world: bool = False) -> Aren
     problems.extend(_cross_check(model, marks, source))
     if problems:
         raise SourceErrors(problems)
-    return Arena(model=model, source=source)
+    return Arena(model=model, source=source, warnings=tuple(_lint(data, marks, source)))
+
+
+def _lint(data: dict, marks: dict, source: str) -> list[str]:
+    """Names the official generator corrupts: its article fill-in runs ``str.replace("art", ...)``
+    over the whole sentence, so "party", "cart" or "Martin" come out mangled in generated
+    commands (gpsr-language.md §1.5). Not an error for the parser; worth knowing before a run."""
+    out = []
+    for key in ARENA_KEYS:
+        for i, item in enumerate(data.get(key) or []):
+            fields = {"name": item} if isinstance(item, str) else (item if isinstance(item, dict) else {})
+            for field_name, value in fields.items():
+                if field_name in ("name", "singular", "plural") and isinstance(value, str) and "art" in value.lower():
+                    path = (key, i) if isinstance(item, str) else (key, i, field_name)
+                    line, col = _mark(marks, path)
+                    out.append(f"{source}:{line}:{col}: warning: {value!r} contains \"art\", which the official "
+                               "command generator's article fill-in corrupts in generated sentences")
+    return out
 
 
 def _cross_check(model: ArenaModel, marks: dict, source: str) -> list[SourceProblem]:

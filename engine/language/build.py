@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterator
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
@@ -70,7 +70,6 @@ class Built:
     lexicon: Lexicon
     grammar: str
     kinds: dict[str, kinds.Renames]
-    terminals_text: dict[str, str] = field(default_factory=dict)
 
     def parse(self, sentence: str) -> list[dict[str, Any]]:
         """Clauses of ``sentence``; raises :class:`NoPhrase` or a Lark ``UnexpectedInput``."""
@@ -264,7 +263,7 @@ def build(name: str, arena: Arena) -> Built:
         parts = key.split(" ")
         lengths.setdefault(parts[0], set()).add(len(parts))
     holder["lengths"] = {w: tuple(sorted(ls, reverse=True)) for w, ls in lengths.items()}
-    lexicon.keyword_terminals = {v: k for k, v in literal_terminal.items()}  # type: ignore[attr-defined]
+    lexicon.keyword_terminals = {v: k for k, v in literal_terminal.items()}
     return Built(name, parser, lexicon, full, kinds.GRAMMARS[name])
 
 

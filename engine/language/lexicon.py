@@ -19,7 +19,6 @@ from importlib import resources
 
 import yaml
 
-from engine.language.arena import Arena
 
 # Slot rules that accept either of two classes; the first class in the tuple wins when a phrase
 # is both (an object is more specific than a category, a location than a room).
@@ -27,6 +26,7 @@ UNIONS: dict[str, tuple[str, ...]] = {
     "obj_or_cat": ("obj", "cat_sing"),
     "obj_or_cat_plur": ("obj", "cat_plur"),
     "place": ("loc", "room"),
+    "plcmt_or_room": ("plcmt", "room"),
     "pers_desc": ("gest_pers", "pose_pers"),
     "pers_desc_plur": ("gest_pers_plur", "pose_pers_plur"),
     "pose_or_gesture": ("pose", "gesture"),
@@ -73,6 +73,7 @@ class Lexicon:
     canonical: dict[tuple[str, str], str] = field(default_factory=dict)
     signatures: dict[str, frozenset[str]] = field(default_factory=dict)
     class_phrases: dict[str, list[str]] = field(default_factory=dict)
+    keyword_terminals: dict[str, str] = field(default_factory=dict)  # Lark terminal -> literal ("THE": "the")
     max_words: int = 1
 
     @classmethod
@@ -163,6 +164,3 @@ def words(sentence: str) -> list[tuple[str, int]]:
             out.append((w, start))
     return out
 
-
-def arena_classes(arena: Arena) -> dict[str, list[str]]:
-    return arena.word_classes()

@@ -161,7 +161,7 @@ class FrontEnd:
                     out.append(CLASS_WORDS.get(klass, klass))
         if verbs:
             out.insert(0, "a verb (" + "/".join(sorted(verbs)) + ")")
-        keywords = getattr(lex, "keyword_terminals", {})
+        keywords = lex.keyword_terminals
         out.extend(repr(keywords[t]) for t in sorted(f.expected) if t in keywords)
         if "$END" in f.expected:
             out.append("the end of the command")

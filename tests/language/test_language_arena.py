@@ -99,3 +99,13 @@ def test_cli_reports_a_bad_arena_file(tmp_path):
     bad = tmp_path / "bad.yaml"
     bad.write_text("rooms: [kitchen]\nlocations:\n  - {name: sink, room: kichen}\n")
     assert main(["parse", "--arena", str(bad), "go to the kitchen then find the waving person and follow them"]) == 1
+
+
+def test_names_the_generator_corrupts_are_warned_about():
+    arena = parse_arena("rooms: [party room]\nnames: [Martin, Ana]\n", "a.yaml")
+    assert arena.warnings == (
+        "a.yaml:1:9: warning: 'party room' contains \"art\", which the official command generator's "
+        "article fill-in corrupts in generated sentences",
+        "a.yaml:2:9: warning: 'Martin' contains \"art\", which the official command generator's "
+        "article fill-in corrupts in generated sentences")
+    assert parse_arena("rooms: [kitchen]\n", "b.yaml").warnings == ()

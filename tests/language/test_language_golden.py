@@ -298,6 +298,7 @@ CMDGEN: dict[str, list[str]] = {
         "Bring me the apple from the coffee table",
         "Could you please give me the mug from the kitchen table",
         "Please bring me the cookies from the desk",
+        "Could you bring me the apple from the kitchen",  # obfuscated: the room for the placement
     ],
     "takeObjFromPlcmtAndDeliver": [
         "Grasp the bowl from the sink and deliver it to me",
