@@ -88,6 +88,18 @@ def _ry(a: np.ndarray) -> np.ndarray:
     return np.stack([np.stack([c, z, s], -1), np.stack([z, o, z], -1), np.stack([-s, z, c], -1)], -2)
 
 
+def line_poses(T0: np.ndarray, axis: Sequence[float], distance: float, steps: int) -> np.ndarray:
+    """``steps`` + 1 poses from ``T0`` along a straight line (``axis`` in T0's parent frame,
+    metres), orientation fixed: ``hsrb_interface``'s ``move_end_effector_by_line``."""
+    a = np.asarray(axis, dtype=float)
+    n = np.linalg.norm(a)
+    if n == 0.0 or steps < 1:
+        raise ValueError("line_poses needs a non-zero axis and at least one step")
+    out = np.repeat(np.asarray(T0, dtype=float)[None], steps + 1, axis=0)
+    out[:, :3, 3] += np.linspace(0.0, distance, steps + 1)[:, None] * (a / n)
+    return out
+
+
 def pose_error(A: np.ndarray, B: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(position error m, rotation error as the Frobenius norm of R_A - R_B), batched or not."""
     A, B = np.asarray(A), np.asarray(B)
@@ -394,6 +406,25 @@ class ArmKinematics:
         qN = np.stack([c[rows, best] for c in cand], 1) * self.signs
         qN[~okN] = 0.0
         return qN, okN
+
+    def ik_path(self, Ts: np.ndarray, seed: Sequence[float] | None = None, max_step: float = 0.5
+                ) -> tuple[np.ndarray, bool]:
+        """Joint waypoints for a sequence of poses (N, 4, 4), each solved nearest the previous one.
+
+        This is how a Cartesian motion (``move_end_effector_by_line``, an arc around a door's
+        hinge) becomes a joint trajectory without branch flips: a waypoint whose nearest solution
+        moves any joint by more than ``max_step`` (rad or m) from the last one, or that has no
+        solution, ends the path. Returns (the waypoints solved so far (k, n), whether all were).
+        """
+        out = []
+        prev = self.default_seed if seed is None else np.asarray(seed, dtype=float)
+        for T in np.asarray(Ts, dtype=float):
+            sols = self.ik(T, seed=prev)
+            if not sols or np.abs(sols[0] - prev).max() > max_step:
+                return np.array(out).reshape(-1, self.n), False
+            prev = sols[0]
+            out.append(prev)
+        return np.array(out).reshape(-1, self.n), True
 
     # -- the spherical wrist, eq. (8) / (11) -----------------------------------------------
     def _singular_wrist(self, m11: float, m21: float, m33: float, sb: float, s3: float, s5: float

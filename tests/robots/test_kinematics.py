@@ -365,3 +365,20 @@ def test_round_trip_near_the_wrist_singularity(name):
     qb, ok = k.ik_batch(T, seeds=Q)
     dp, dr = pose_error(k.fk_batch(qb), T)
     assert ok.all() and dp.max() < TOL and dr.max() < TOL
+
+
+def test_ik_path_follows_a_line_without_branch_flips():
+    from robots.kinematics import line_poses
+
+    k = kin("hsr")
+    q0 = np.array([0.0, 0.3, -0.6, 0.0, -0.9, 0.0])
+    T0 = k.fk(q0)
+    Ts = line_poses(T0, (1.0, 0.0, 0.0), 0.10, 30)  # 10 cm forward, orientation fixed
+    Q, ok = k.ik_path(Ts, seed=q0)
+    assert ok and len(Q) == 31
+    dp, dr = pose_error(k.fk_batch(Q), Ts)
+    assert dp.max() < TOL and dr.max() < TOL
+    assert np.abs(np.diff(Q, axis=0)).max() < 0.1  # smooth: no jump between branches
+    far = line_poses(T0, (1.0, 0.0, 0.0), 2.0, 40)  # runs out of reach part way
+    Q2, ok2 = k.ik_path(far, seed=q0)
+    assert not ok2 and 0 < len(Q2) < 41
