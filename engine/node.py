@@ -322,7 +322,10 @@ class SkillNode(Node):
     def _setup(self, rt: Runtime, scope: Blackboard) -> None:
         view = PortView(scope, dict(self.skill_cls.outputs), f"skill {self.skill_cls.name!r} in state {self.path!r}")
         self.ctx = SkillContext(rt, view, self.path)
-        self.skill = self.skill_cls(self.params, self.ctx)  # type: ignore[arg-type]
+        try:
+            self.skill = self.skill_cls(self.params, self.ctx)  # type: ignore[arg-type]
+        except Exception as exc:  # noqa: BLE001 - named with the state path
+            self._raised(exc, "__init__")
 
     def _missing_part(self) -> str | None:
         robot = self.ctx.robot  # type: ignore[union-attr]

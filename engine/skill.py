@@ -65,13 +65,17 @@ class SkillContext(Protocol):
     """What the engine hands every skill.
 
     ``robot`` is the backend's HAL robot (``None`` for a mission that needs none, e.g. on the
-    ``dry`` backend); ``clock`` the runner's clock; ``blackboard`` the scoped blackboard view;
-    ``log(message)`` records a line in the trace.
+    ``dry`` backend); ``clock`` the runner's clock; ``blackboard`` the scoped blackboard view
+    (``get``/``set``/``in``); ``log(message)`` records a line in the trace and the live view.
     """
 
     robot: Any
     clock: Clock
     blackboard: Any
+    world_path: Any
+    """The world file the backend loaded (a ``Path``, or ``None``): read location poses from it."""
+    path: str
+    """The skill's node path in the running tree (``fetch/approach``), for messages."""
 
     def log(self, message: str) -> None: ...
 
