@@ -156,3 +156,37 @@ def test_finger_pads_close_on_an_object_where_the_opening_formula_says(client, n
             gap = min(p[8] for p in pts)
             assert gap == pytest.approx((g.opening(angle) - D) / 2, abs=3e-3)
     pybullet.removeBody(ball, physicsClientId=client)
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_urdf_is_drivable_under_gravity(name):
+    """2 s of PyBullet dynamics: the planar joints follow velocity commands, and every joint held
+    by a position motor within its effort limit stays put under gravity (no explosion)."""
+    desc = robots.load_robot(name)
+    cid = pybullet.connect(pybullet.DIRECT)
+    try:
+        pybullet.setGravity(0, 0, -9.81, physicsClientId=cid)
+        pybullet.createMultiBody(0, pybullet.createCollisionShape(pybullet.GEOM_PLANE, physicsClientId=cid), physicsClientId=cid)
+        body = pybullet.loadURDF(str(desc.urdf()), useFixedBase=True, flags=pybullet.URDF_USE_INERTIA_FROM_FILE, physicsClientId=cid)
+        J = {pybullet.getJointInfo(body, i, physicsClientId=cid)[1].decode(): i for i in range(pybullet.getNumJoints(body, physicsClientId=cid))}
+        hold = dict(desc.named_poses["neutral"])
+        hold.update(desc.mimic_targets(hold))
+        hold.update(desc.gripper.joint_targets(1.0))
+        for n in desc.joint_names:
+            if n in desc.planar_joint_names:
+                continue
+            pybullet.resetJointState(body, J[n], hold.get(n, 0.0), physicsClientId=cid)
+            pybullet.setJointMotorControl2(body, J[n], pybullet.POSITION_CONTROL, targetPosition=hold.get(n, 0.0),
+                                           force=desc.effort_limits[n], physicsClientId=cid)
+        for n, v in zip(desc.planar_joint_names, (0.2, 0.0, 0.5)):
+            pybullet.setJointMotorControl2(body, J[n], pybullet.VELOCITY_CONTROL, targetVelocity=v, force=1000, physicsClientId=cid)
+        for _ in range(480):
+            pybullet.stepSimulation(physicsClientId=cid)
+        q = {n: pybullet.getJointState(body, J[n], physicsClientId=cid)[0] for n in desc.joint_names}
+        assert q["odom_x"] == pytest.approx(0.4, abs=0.01) and abs(q["odom_y"]) < 1e-3
+        assert q["odom_t"] == pytest.approx(1.0, abs=0.02)
+        for n in desc.joint_names:
+            if n not in desc.planar_joint_names:
+                assert q[n] == pytest.approx(hold.get(n, 0.0), abs=1e-2), n
+    finally:
+        pybullet.disconnect(cid)
