@@ -21,6 +21,7 @@ Never run as a timed test.
 from __future__ import annotations
 
 import argparse
+import os
 import time
 
 import numpy as np
@@ -120,6 +121,8 @@ def main() -> None:
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     names = ["hsr", "msr1"] if args.robot == "all" else [args.robot]
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    print(f"(load average {load:.1f} on {os.cpu_count()} cores: timings scale with it, the ratios much less)")
     for name in names:
         rng = np.random.default_rng(args.seed)
         a = analytic(name, args.n, args.batch, rng)
@@ -130,9 +133,10 @@ def main() -> None:
               f"(single: {a['max_err_single']:.2e})   (target <= 1e-9)")
         for label, iters, thr in (("default (20 it, 1e-4)", 20, 1e-4), ("tuned (200 it, 1e-12)", 200, 1e-12)):
             b = pybullet_ik(name, a["targets"][: args.pybullet_n], iters, thr)
+            speedup = b["us"] / a["single_us"]
             print(f"   pybullet {label:22s} {b['us']:8.1f} us   position error median {b['median_pos'] * 1000:.2f} mm,"
                   f" p95 {b['p95_pos'] * 1000:.1f} mm, rotation median {b['median_rot']:.2e}, within 1 mm {b['within_1mm']:.0%},"
-                  f" within limits {b['within_limits']:.0%}")
+                  f" within limits {b['within_limits']:.0%}; analytic is {speedup:.0f}x faster")
 
 
 if __name__ == "__main__":
