@@ -290,7 +290,9 @@ class _Checker:
             cat = objects[pl.object].category
             if cat is not None and model.category != cat:
                 self.err(at + ("object",), f"{pl.object!r} is a {cat} object in the arena but {model.category} in the library")
-            yaw = float(rng.uniform(-math.pi, math.pi)) if model.shape not in ("card",) else float(rng.uniform(-0.3, 0.3))
+            # yaw in the surface's frame: long things (cutlery, bananas, cards) lie roughly along it
+            long = max(model.size[0], model.size[1]) > 2.0 * min(model.size[0], model.size[1]) or model.shape == "card"
+            yaw = float(rng.choice([0.0, math.pi]) + rng.uniform(-0.15, 0.15)) if long else float(rng.uniform(-math.pi, math.pi))
             if pl.pose is not None:
                 x, y, z, yd = pl.pose
                 out.append(PlacedObject(pl.object, model, x, y, z, math.radians(yd), None, None))
@@ -307,32 +309,35 @@ class _Checker:
                 self.err(at + ("surface",), f"{pl.location!r} has no surface {sname!r}", f"its surfaces: {', '.join(spec.surfaces) or '(none)'}")
                 continue
             surf = spec.surfaces[sname]
-            r_obj = 0.5 * math.hypot(model.size[0], model.size[1])
+            c, sn = abs(math.cos(yaw)), abs(math.sin(yaw))
+            half = (c * model.size[0] / 2 + sn * model.size[1] / 2, sn * model.size[0] / 2 + c * model.size[1] / 2)
             if model.size[2] > surf.clearance + 1e-6:
                 self.err(at + ("surface",), f"{pl.object!r} is {model.size[2]:.2f} m tall; {pl.location!r} {sname} has {surf.clearance:.2f} m free above")
                 continue
-            got = self._spot(rng, surf, r_obj, pl.at, pl.jitter, taken.setdefault((pl.location, sname), []))
+            got = self._spot(rng, surf, half, pl.at, pl.jitter, taken.setdefault((pl.location, sname), []))
             if got is None:
                 what = f"at {list(pl.at)}" if pl.at is not None else "anywhere"
                 self.err(at, f"{pl.object!r} does not fit on {pl.location!r} {sname} {what} without touching another object or the edge",
                          "choose another surface or `at` offset")
                 continue
             dx, dy = got
-            taken[(pl.location, sname)].append((dx, dy, r_obj))
+            taken[(pl.location, sname)].append((dx, dy, half[0], half[1]))
             wx, wy = surf.to_world(dx, dy)
-            out.append(PlacedObject(pl.object, model, wx, wy, surf.center[2] + 0.002, yaw, pl.location, sname))
-        for name in objects:
+            out.append(PlacedObject(pl.object, model, wx, wy, surf.center[2] + 0.002, surf.yaw + yaw, pl.location, sname))
+        for k, name in enumerate(objects):
             if name not in placed:
-                self.err(("objects",), f"object {name!r} is never placed", "add `- {object: " + name + ", location: <furniture>}` to `placements`")
+                self.err(("objects", k), f"object {name!r} is never placed", "add `- {object: " + name + ", location: <furniture>}` to `placements`")
         return out
 
     @staticmethod
-    def _spot(rng: np.random.Generator, surf: Surface, r: float, at: tuple[float, float] | None, jitter: float,
-              taken: list[tuple[float, float, float]]) -> tuple[float, float] | None:
-        hx, hy = surf.half[0] - r - 0.01, surf.half[1] - r - 0.01
+    def _spot(rng: np.random.Generator, surf: Surface, half: tuple[float, float], at: tuple[float, float] | None, jitter: float,
+              taken: list[tuple[float, float, float, float]]) -> tuple[float, float] | None:
+        """A free spot (surface frame) for a footprint of half extents ``half``: 1 cm from the edge
+        and from every object already there (rectangles, so cutlery packs like cutlery)."""
+        hx, hy = surf.half[0] - half[0] - 0.01, surf.half[1] - half[1] - 0.01
         if hx < 0 or hy < 0:
             return None
-        for _ in range(60):
+        for _ in range(200):
             if at is not None:
                 dx, dy = at[0] + rng.uniform(-jitter, jitter), at[1] + rng.uniform(-jitter, jitter)
             else:
@@ -341,7 +346,7 @@ class _Checker:
                 if at is not None:
                     return None
                 continue
-            if all(math.hypot(dx - ox, dy - oy) > r + orr + 0.01 for ox, oy, orr in taken):
+            if all(abs(dx - ox) > half[0] + ohx + 0.01 or abs(dy - oy) > half[1] + ohy + 0.01 for ox, oy, ohx, ohy in taken):
                 return (float(dx), float(dy))
         return None
 

@@ -90,7 +90,18 @@ def pydantic_problems(doc: Located, exc: ValidationError, prefix: Path_ = ()) ->
         loc = tuple(part for part in err["loc"] if not (isinstance(part, str) and ("[" in part or part.startswith("function-"))))
         path = prefix + loc
         msg = err["msg"]
-        if err["type"] == "extra_forbidden":
+        hint = "the world file format is documented in sim/worlds/schema.py"
+        if err["type"] == "literal_error" and isinstance(err.get("input"), str):
+            import re
+
+            from engine.registry import did_you_mean
+
+            choices = re.findall(r"'([^']*)'", str((err.get("ctx") or {}).get("expected", "")))
+            msg = f"{loc[-1]}: {err['input']!r} is not one of {', '.join(choices)}"
+            near = did_you_mean(err["input"], choices)
+            if near:
+                hint = f"did you mean {near[0]!r}?"
+        elif err["type"] == "extra_forbidden":
             msg = f"unknown key {loc[-1]!r}"
         elif err["type"] == "missing":
             msg = f"missing key {loc[-1]!r}"
@@ -99,6 +110,5 @@ def pydantic_problems(doc: Located, exc: ValidationError, prefix: Path_ = ()) ->
         if (path, msg) in seen:
             continue
         seen.add((path, msg))
-        hint = "the world file format is documented in sim/worlds/schema.py"
         problems.append(doc.problem(path, msg, hint))
     return problems
