@@ -92,6 +92,12 @@ def _num(t: float) -> str:
     return repr(round(t, 9))
 
 
+class TraceError(HomebotError):
+    """A trace that cannot be written or read."""
+
+    reference = "bad-trace"
+
+
 class Tracer:
     """Writes a trace to a path or an open text stream.
 
@@ -106,7 +112,13 @@ class Tracer:
         if flush not in ("tick", "line"):
             raise ValueError(f"flush must be 'tick' or 'line', got {flush!r}")
         if isinstance(sink, (str, os.PathLike)):
-            self._file: IO[str] = open(sink, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
+            try:
+                self._file: IO[str] = open(sink, "w", encoding="utf-8")  # noqa: SIM115 - closed by close()
+            except OSError as exc:
+                raise TraceError(
+                    f"cannot write the trace to {os.fspath(sink)}: {exc.strerror}",
+                    hint="give a path in a directory that exists and is writable",
+                ) from None
             self._owns = True
         else:
             self._file = sink
@@ -188,10 +200,6 @@ class NullTracer:
 
 NULL_TRACER = NullTracer()
 """The shared tracer-off instance."""
-
-
-class TraceError(HomebotError):
-    reference = "bad-trace"
 
 
 def iter_trace(path: str | os.PathLike[str]) -> Iterator[dict[str, Any]]:

@@ -174,3 +174,8 @@ def test_active_by_tick_replays_what_was_running(tmp_path):
     Runner(tree, tracer=Tracer(tmp_path / "t.jsonl")).run()
     replay = active_by_tick(read_trace(tmp_path / "t.jsonl"))
     assert replay == {0: ["root", "root/a"], 2: []}
+
+
+def test_an_unwritable_trace_path_is_a_clear_error(tmp_path):
+    with pytest.raises(TraceError, match="cannot write the trace to .*missing/t.jsonl: No such file or directory"):
+        Tracer(tmp_path / "missing" / "t.jsonl")
