@@ -7,6 +7,7 @@ import sys
 from pathlib import Path
 
 from engine.cli import status
+from engine.dsl.problems import render_with_context
 from engine.errors import SourceErrors
 
 SUMMARY = "export a mission's state machines as Mermaid or DOT"
@@ -39,7 +40,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         (mf,) = validate(args.file)
     except SourceErrors as exc:
-        print(exc.render(), file=sys.stderr)
+        print(render_with_context(exc.problems), file=sys.stderr)
         return status.FAILURE
     events = None
     if args.trace:

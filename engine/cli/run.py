@@ -15,6 +15,7 @@ import sys
 from typing import Any
 
 from engine.cli import status
+from engine.dsl.problems import render_with_context
 from engine.errors import HomebotError, NotAvailable, SourceErrors
 
 SUMMARY = "run a mission on a backend (sim by default, or dry)"
@@ -82,7 +83,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         mf = load(args.mission)
     except SourceErrors as exc:
-        print(exc.render(), file=sys.stderr)
+        print(render_with_context(exc.problems), file=sys.stderr)
         return status.FAILURE
     root = root_node(mf)
     blackboard = global_blackboard(mf, _overrides(args.set))

@@ -11,6 +11,7 @@ import json
 import sys
 
 from engine.cli import status
+from engine.dsl.problems import render_with_context
 from engine.errors import SourceErrors
 
 SUMMARY = "check mission files; report every problem as file:line:column"
@@ -46,7 +47,7 @@ def run(args: argparse.Namespace) -> int:
                 print(json.dumps({"file": p.file, "line": p.line, "column": p.column, "message": p.message,
                                   "hint": p.hint, "reference": p.reference}))
         else:
-            print(exc.render(), file=sys.stderr)
+            print(render_with_context(exc.problems), file=sys.stderr)
         return status.FAILURE
     if not args.quiet:
         for mf in files:

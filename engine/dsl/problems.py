@@ -172,3 +172,29 @@ def _state_kind_problem(doc: Document, path: Path_, value: Any) -> SourceProblem
                            "e.g. `skill: wait` with `params: {seconds: 1}`", reference="state-kind")
     return doc.problem(path, f"a state must be a mapping, not {type(value).__name__}",
                        "e.g. `{skill: wait, params: {seconds: 1}}`", reference="state-kind")
+
+
+def render_with_context(problems: list[SourceProblem]) -> str:
+    """Every problem as ``file:line:column: message``, the source line with a caret under the
+    column (Lark's ``get_context``), then the hint; and a count. What ``homebot validate`` prints."""
+    from pathlib import Path
+
+    cache: dict[str, list[str]] = {}
+    out: list[str] = []
+    for p in problems:
+        out.append(f"{p.file}:{p.line}:{p.column}: {p.message}")
+        if p.file not in cache:
+            try:
+                cache[p.file] = Path(p.file).read_text(encoding="utf-8", errors="replace").splitlines()
+            except OSError:
+                cache[p.file] = []
+        lines = cache[p.file]
+        if 0 < p.line <= len(lines) and len(lines[p.line - 1]) < 200:
+            text = lines[p.line - 1].expandtabs(1)
+            out.append(f"    {text}")
+            out.append("    " + " " * (p.column - 1) + "^")
+        if p.hint:
+            out.append(f"  hint: {p.hint}")
+    n = len(problems)
+    out.append(f"{n} problem{'s' if n != 1 else ''} found")
+    return "\n".join(out)

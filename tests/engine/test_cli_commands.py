@@ -49,7 +49,8 @@ def test_validate_reports_every_problem_as_file_line_column(bad: str, capsys: py
     out, err = capsys.readouterr()
     lines = err.splitlines()
     assert lines[0] == f"{bad}:7:12: unknown skill 'wiat'"
-    assert lines[1].startswith("  hint: did you mean 'wait'")
+    assert lines[1:3] == ["        skill: wiat", "               ^"]  # the source line, a caret at column 12
+    assert lines[3].startswith("  hint: did you mean 'wait'")
     assert any(line.startswith(f"{bad}:11:23: parameter 'seconds' of skill 'wait'") for line in lines)
     assert lines[-1] == "2 problems found"
     no_traceback(err)

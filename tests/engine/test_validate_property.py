@@ -94,7 +94,7 @@ def _check(path: Path) -> None:
         pass
 
 
-@settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+@settings(max_examples=300, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
 @given(data=st.data(), source=st.sampled_from(SOURCES), rounds=st.integers(1, 3))
 def test_mutated_missions_never_crash_the_validator(workdir: Path, data: st.DataObject, source: Path,
                                                     rounds: int) -> None:
