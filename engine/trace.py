@@ -44,7 +44,8 @@ test one bound attribute and skip the call entirely.
 
 :func:`read_trace` reads a trace back, tolerating a torn last line (a crash mid-write);
 :func:`active_by_tick` replays it into the set of active (entered, not yet exited) node paths
-at the end of each tick - what the live view showed, recovered after the fact.
+at the end of each tick - what the live view showed, recovered after the fact - and
+:func:`blackboard_by_tick` into the blackboard's values per scope after each tick that wrote.
 """
 
 from __future__ import annotations
@@ -247,4 +248,16 @@ def active_by_tick(events: list[dict[str, Any]]) -> dict[int, list[str]]:
         else:
             continue
         out[ev["tick"]] = list(active)
+    return out
+
+
+def blackboard_by_tick(events: list[dict[str, Any]]) -> dict[int, dict[str, dict[str, Any]]]:
+    """Replay ``bb`` events: after each tick that wrote, every scope's values so far
+    (``{tick: {scope_path: {key: value}}}``; ``""`` is the global scope)."""
+    state: dict[str, dict[str, Any]] = {}
+    out: dict[int, dict[str, dict[str, Any]]] = {}
+    for ev in events:
+        if ev.get("event") == "bb":
+            state.setdefault(ev["path"], {})[ev["key"]] = ev["value"]
+            out[ev["tick"]] = {scope: dict(values) for scope, values in state.items()}
     return out

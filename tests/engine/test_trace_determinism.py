@@ -179,3 +179,24 @@ def test_active_by_tick_replays_what_was_running(tmp_path):
 def test_an_unwritable_trace_path_is_a_clear_error(tmp_path):
     with pytest.raises(TraceError, match="cannot write the trace to .*missing/t.jsonl: No such file or directory"):
         Tracer(tmp_path / "missing" / "t.jsonl")
+
+
+def test_blackboard_by_tick_replays_the_writes(tmp_path):
+    from engine.blackboard import Blackboard
+    from engine.fsm import State, StateMachine
+    from engine.node import SkillNode
+    from engine.runner import Runner
+    from engine.trace import blackboard_by_tick
+
+    m = StateMachine("m", [
+        State(SkillNode("set", {"key": "n", "value": 1}, name="one"), {"succeeded": "pause"}),
+        State(SkillNode("wait", {"seconds": 0.05}, name="pause"), {"succeeded": "two"}),
+        State(SkillNode("set", {"key": "n", "value": 2}, name="two"), {"succeeded": "succeeded"}),
+    ])
+    bb = Blackboard()
+    bb.set("who", "Ana")
+    Runner(m, blackboard=bb, tracer=Tracer(tmp_path / "t.jsonl")).run()
+    assert blackboard_by_tick(read_trace(tmp_path / "t.jsonl")) == {
+        0: {"": {"who": "Ana"}, "m": {"n": 1}},
+        1: {"": {"who": "Ana"}, "m": {"n": 2}},
+    }
