@@ -542,6 +542,12 @@ PARTS: tuple[str, ...] = (
 """The part names ``Robot.has`` and ``Robot.part`` accept."""
 
 
+class MissingPartError(NotAvailable, AttributeError):
+    """Using a part the robot lacks. A :class:`NotAvailable` (the CLI prints it as one line with a
+    hint) that is also an ``AttributeError``, so ``hasattr(robot.suction, "command")`` is False
+    and ``copy``/``getattr(..., default)`` behave as with any missing attribute."""
+
+
 class MissingPart:
     """Stands in for a part the robot does not have.
 
@@ -561,11 +567,13 @@ class MissingPart:
         return False
 
     def __getattr__(self, attr: str) -> Any:
+        if attr.startswith("__"):
+            raise AttributeError(attr)
         raise self.error()
 
     def error(self) -> NotAvailable:
         why = f" ({self.reason})" if self.reason else ""
-        return NotAvailable(
+        return MissingPartError(
             f"robot {self.robot_name!r} has no {self.part_name}{why}",
             hint=f"check robot.has({self.part_name!r}) before using it, or run with a robot that has one",
             reference="missing-part",
@@ -647,6 +655,7 @@ __all__ = [
     "LaserScan",
     "Lidar",
     "MissingPart",
+    "MissingPartError",
     "MobileBase",
     "MotionHandle",
     "PARTS",

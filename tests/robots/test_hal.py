@@ -116,3 +116,14 @@ def test_hsrb_interface_facade_names_and_missing_items():
     with pytest.raises(NotAvailable) as err:
         r.get("omni_bas")
     assert "omni_base" in err.value.hint
+
+
+def test_missing_part_behaves_like_a_missing_attribute():
+    import copy
+
+    r = _Msr1()
+    assert not hasattr(r.suction, "command")
+    assert getattr(r.suction, "command", None) is None
+    copy.deepcopy(r.suction)  # no NotAvailable from dunder lookups
+    with pytest.raises(hal.MissingPartError):
+        r.suction.pressure_sensor  # noqa: B018
