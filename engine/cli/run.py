@@ -100,7 +100,14 @@ def run(args: argparse.Namespace) -> int:
                         meta={"mission": mf.mission.name, "seed": args.seed, "backend": args.backend},
                         hooks=[view.tick], log=view.log)
         with view:
-            result = runner.run()
+            try:
+                result = runner.run()
+            except KeyboardInterrupt:
+                # Ctrl-C: halt the tree so every running skill cleans up (stops the base, opens
+                # the gripper) before the backend closes; main() turns this into exit status 130.
+                if runner.finished is None:
+                    runner.root.halt()
+                raise
         view.done(mf.mission.name, result)
     finally:
         backend.close()

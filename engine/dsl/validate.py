@@ -470,8 +470,15 @@ class _FileChecker:
     # -- task queues ---------------------------------------------------------------------------------------
     def check_queue(self, mission: m.QueueMission) -> None:
         folder = self.mf.path.parent / mission.tasks_dir
+        ids: dict[str, int] = {}
         for i, task in enumerate(mission.tasks):
             tpath = ("tasks", i)
+            tid = task.id or f"t{i + 1}"
+            if tid in ids:
+                self.problem(tpath + (("id",) if task.id else ()), f"task id {tid!r} is used twice (also task "
+                             f"{ids[tid] + 1})", "ids name tasks in traces and the REPL; make them unique",
+                             reference="duplicate-task-id")
+            ids.setdefault(tid, i)
             target = folder / f"{task.kind}.yaml"
             if not target.exists():
                 known = sorted(p.stem for p in folder.glob("*.yaml")) if folder.is_dir() else []
