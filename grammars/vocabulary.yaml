@@ -78,10 +78,11 @@ fallback:        # paraphrases the grammars do not cover (2026 LLM rephrasing, f
     take: [take, get, grasp, fetch, grab, pick up, pick, collect, retrieve, pull out]
     deliver: [bring, give, deliver, hand, hand over, carry, return, pass]
     place: [put, place, set, leave, drop, store, put down, set down, lay]
-    follow: [follow, go after, come behind, accompany]
-    guide: [guide, escort, lead, show the way, walk]
-    meet: [meet, greet, salute, say hello to, introduce yourself to, contact]
-    count: [count, how many]
+    follow: [follow, go after, come behind, come after]
+    guide: [guide, escort, lead, show the way, accompany]
+    meet: [meet, contact, get to know]
+    greet: [greet, salute, say hello to, introduce yourself to, welcome]
+    count: [count, how many, number of, tell me how many, let me know how many, tell me the number of]
     tell: [tell, say, report, let me know, inform]
     answer: [answer, respond to, reply to]
   filler: [could you, could you please, can you, can you please, would you, would you please, will you,
@@ -90,8 +91,20 @@ fallback:        # paraphrases the grammars do not cover (2026 LLM rephrasing, f
            thanks, thank you, afterwards please, some]
   separators: [",", and, then, and then, after that, afterwards, next, finally, once there, when you are there]
   structural: [the, a, an, to, from, "on", in, at, of, into, onto, inside, with, my, your, its, that, this,
-               is, which, what, where, who, you, up, down, out, one, near, by, located, sitting, standing,
-               person, someone, somebody, people]
+               is, are, there, which, what, where, who, you, up, down, out, one, near, by, located,
+               person, someone, somebody, people, their, them a, object, objects, thing, item]
   operator: [me, us, back to me]
   pronoun_object: [it, that, this one, the object]
   pronoun_person: [them, him, her, that person]
+  # person descriptions as people say them -> the generator's canonical phrase
+  gestures:
+    waving person: [waving, waves, waving at you, waving person, person waving]
+    person raising their left arm: [raising their left arm, raising the left arm, left arm raised, raising left arm]
+    person raising their right arm: [raising their right arm, raising the right arm, right arm raised, raising right arm]
+    person pointing to the left: [pointing to the left, pointing left]
+    person pointing to the right: [pointing to the right, pointing right]
+  poses:
+    sitting person: [sitting, seated, sitting down, sitting person]
+    standing person: [standing, standing up, standing person]
+    lying person: [lying, lying down, lying person]
+  questions: [question, quiz, questions]

@@ -52,6 +52,8 @@ class Context:
             self.place = where
 
     def find_object(self, args: dict, where: str | None) -> None:
+        if where == OPERATOR:  # nothing said where: search, rather than look at the operator's feet
+            where = None
         obj, cat = args.get("object"), args.get("category")
         self.add("find_object", object=obj, category=None if obj else cat, where=where)
         self.it = obj or IT

@@ -36,32 +36,41 @@ _ARENA_CLASSES = ("loc", "plcmt", "room", "name", "obj", "cat_sing", "cat_plur")
 
 @dataclass
 class Item:
-    role: str  # verb | sep | filler | struct | operator | it | them | arena | unknown
+    role: str  # verb | sep | filler | struct | operator | it | them | arena | person | talk | question | unknown
     value: str
     text: str
     classes: frozenset[str] = frozenset()
+    prep: str = ""  # the preposition before an arena name ("from", "to", "on"...), if any
 
 
 @cache
 def _closed_table() -> tuple[dict[str, tuple[str, str]], int]:
+    """Phrase -> (role, value) of the fallback's closed words; a verb reading wins over filler."""
     data = closed_lists()["fallback"]
     table: dict[str, tuple[str, str]] = {}
-    for role in ("structural", "filler", "separators", "operator", "pronoun_object", "pronoun_person"):
+    for role in ("structural", "filler", "separators", "operator", "pronoun_object", "pronoun_person", "questions"):
         for phrase in data[role]:
             table.setdefault(phrase.lower(), (role, phrase))
+    for key in ("gestures", "poses"):
+        for canonical, phrases in data[key].items():
+            for phrase in phrases:
+                table[phrase.lower()] = (key, canonical)
     for action, phrases in data["verbs"].items():
         for phrase in phrases:
-            table[phrase.lower()] = ("verb", action)  # a verb wins over a filler reading
+            table[phrase.lower()] = ("verb", action)
+    for topic in closed_lists()["gpsr"]["talk"]:
+        table[topic.lower()] = ("talk", topic)
     longest = max(len(k.split()) for k in table)
     return table, longest
 
 
 _ROLE = {"structural": "struct", "filler": "filler", "separators": "sep", "operator": "operator",
-         "pronoun_object": "it", "pronoun_person": "them", "verb": "verb"}
+         "pronoun_object": "it", "pronoun_person": "them", "verb": "verb", "gestures": "person",
+         "poses": "person", "talk": "talk", "questions": "question"}
 
 
 def tag(sentence: str, lexicon: Lexicon) -> list[Item]:
-    """Items of ``sentence``: arena phrases first (longest match), then the closed roles."""
+    """Items of ``sentence``: the longest phrase first, an arena name over a closed word."""
     closed, closed_max = _closed_table()
     ws = [w for w, _ in words(sentence)]
     items: list[Item] = []
@@ -92,114 +101,240 @@ def _canon(lexicon: Lexicon, klass: str, key: str) -> str:
     return lexicon.canonical.get((klass, key), key)
 
 
+_PREPS = {"from", "to", "on", "onto", "into", "in", "at", "inside"}
+
+
 def _segments(items: list[Item]) -> list[list[Item]]:
+    """Split at the connectives; each arena name keeps the preposition said before it."""
     segs: list[list[Item]] = [[]]
+    prep = ""
     for it in items:
         if it.role == "sep":
             if segs[-1]:
                 segs.append([])
-        elif it.role not in ("filler", "struct"):
+            prep = ""
+        elif it.role == "struct":
+            if it.value in _PREPS:
+                prep = it.value
+        elif it.role != "filler":
+            if it.role == "arena":
+                it.prep = prep
+                prep = ""
             segs[-1].append(it)
     return [s for s in segs if s]
 
 
-class _Frames:
-    """Clause frames filled segment by segment, with what the robot holds and has found."""
+@dataclass
+class _Segment:
+    """One clause's worth of words, sorted by what they are."""
 
-    def __init__(self, lexicon: Lexicon) -> None:
+    verb: str | None
+    things: list[Item]
+    places: list[Item]
+    names: list[Item]
+    people: list[Item]
+    talk: list[Item]
+    question: bool
+    to_me: bool
+    them: bool
+
+    @classmethod
+    def of(cls, seg: list[Item]) -> _Segment:
+        def arena(*classes: str, exclude: tuple[str, ...] = ()) -> list[Item]:
+            return [i for i in seg if i.role == "arena" and i.classes & set(classes) and not i.classes & set(exclude)]
+
+        verbs = [i.value for i in seg if i.role == "verb"]
+        return cls(
+            verb=verbs[0] if verbs else None,
+            things=arena("obj", "cat_sing", "cat_plur"),
+            places=arena("loc", "room"),
+            names=arena("name", exclude=("loc", "room")),
+            people=[i for i in seg if i.role == "person"],
+            talk=[i for i in seg if i.role == "talk"],
+            question=any(i.role == "question" for i in seg),
+            to_me=any(i.role == "operator" for i in seg),
+            them=any(i.role == "them" for i in seg),
+        )
+
+
+_REPORTS = {"countObjOnPlcmt", "countPrsInRoom", "countClothPrsInRoom", "tellPrsInfoInLoc", "tellObjPropOnPlcmt",
+            "tellCatPropOnPlcmt"}
+
+
+class _Frames:
+    """Clause frames filled segment by segment, remembering what the robot holds and has found."""
+
+    def __init__(self, lexicon: Lexicon, arena: Arena) -> None:
         self.lex = lexicon
+        self.arena = arena
         self.clauses: list[dict[str, Any]] = []
         self.holding = False
         self.person = False
+        self.here: str | None = None
 
     def add(self, kind: str, **args: str) -> None:
         self.clauses.append({"kind": kind, "args": args})
 
-    def place_arg(self, item: Item) -> dict[str, str]:
-        if "loc" in item.classes:
-            return {"location": _canon(self.lex, "loc", item.value)}
-        return {"room": _canon(self.lex, "room", item.value)}
+    def canon(self, item: Item, *prefer: str) -> str:
+        for klass in prefer:
+            if klass in item.classes:
+                return _canon(self.lex, klass, item.value)
+        return item.value
+
+    def go(self, item: Item) -> None:
+        klass = "loc" if "loc" in item.classes else "room"
+        name = self.canon(item, klass)
+        if name != self.here:
+            self.add("goToLoc", **{"location" if klass == "loc" else "room": name})
+            self.here = name
 
     def thing_arg(self, item: Item) -> dict[str, str]:
         if "obj" in item.classes:
-            return {"object": _canon(self.lex, "obj", item.value)}
-        klass = "cat_sing" if "cat_sing" in item.classes else "cat_plur"
-        return {"category": _canon(self.lex, klass, item.value)}
+            return {"object": self.canon(item, "obj")}
+        return {"category": self.canon(item, "cat_sing", "cat_plur")}
 
-    def fill(self, seg: list[Item]) -> bool:
-        verbs = [i for i in seg if i.role == "verb"]
-        things = [i for i in seg if i.role == "arena" and i.classes & {"obj", "cat_sing", "cat_plur"}]
-        places = [i for i in seg if i.role == "arena" and i.classes & {"loc", "room"}]
-        names = [i for i in seg if i.role == "arena" and "name" in i.classes and not i.classes & {"loc", "room"}]
-        to_me = any(i.role == "operator" for i in seg)
-        if not verbs:
-            return False
-        verb = verbs[0].value
-        if verb == "take" and names and not things:
-            verb = "guide"
-        if verb == "go":
-            if not places:
-                return False
-            self.add("goToLoc", **self.place_arg(places[-1]))
-            return True
-        if verb in ("find", "take", "deliver", "place") and things:
-            thing = things[0]
-            if places and verb != "place" or (verb == "place" and len(places) > 1):
-                self.add("goToLoc", **self.place_arg(places[0]))
-                places = places[1:]
-            self.add("findObj", **self.thing_arg(thing))
-            if verb == "find":
-                return True
-            self.add("takeObj")
-            self.holding = True
-        if verb == "take":
-            if not self.holding:
+    def default_place(self, item: Item) -> str | None:
+        """The one location whose default category is the thing's, if there is exactly one."""
+        cat = self.arena.category_of.get(self.canon(item, "obj")) if "obj" in item.classes else self.canon(
+            item, "cat_plur", "cat_sing")
+        names = {cat} | {c.singular for c in self.arena.categories if c.plural == cat} | {
+            c.plural for c in self.arena.categories if c.singular == cat}
+        places = [loc.name for loc in self.arena.locations if loc.category in names]
+        return places[0] if len(places) == 1 else None
+
+    def fetch(self, s: _Segment) -> bool:
+        """Go where the thing is (said, or its category's one default place), find it, take it.
+
+        Without a thing, "it" is what the robot holds or has just found (then it takes it)."""
+        if not s.things:
+            if not self.holding and self.clauses and self.clauses[-1]["kind"] == "findObj":
                 self.add("takeObj")
                 self.holding = True
-            if to_me:  # "fetch me an apple"
+            return self.holding
+        thing = s.things[0]
+        sources = [p for p in s.places if p.prep not in ("to", "onto", "into")]
+        if s.verb == "deliver" and s.names:  # "bring the apple to Morgan in the office"
+            sources = [p for p in sources if p.prep == "from"]
+        if sources:
+            s.places.remove(sources[0])
+            self.go(sources[0])
+        else:
+            where = self.default_place(thing)
+            if where is not None:
+                self.add("goToLoc", location=where)
+                self.here = where
+        self.add("findObj", **self.thing_arg(thing))
+        self.add("takeObj")
+        self.holding = True
+        return True
+
+    def find_person(self, s: _Segment) -> bool:
+        if s.places and (s.names or s.people):
+            self.go(s.places.pop(0))
+        if s.names:
+            self.add("meetName", name=self.canon(s.names[0], "name"))
+        elif s.people:
+            key = "pose" if s.people[0].value.split()[0] in ("sitting", "standing", "lying") else "gesture"
+            self.add("findPrs", **{key: s.people[0].value})
+        elif not (self.person or s.them):
+            return False
+        self.person = True
+        return True
+
+    def to_place(self, item: Item) -> str:
+        return self.canon(item, "loc", "room")
+
+    def fill(self, seg: list[Item]) -> bool:
+        s = _Segment.of(seg)
+        verb = s.verb
+        if verb is None:
+            return False
+        if verb in ("take", "deliver") and (s.names or s.people) and not s.things and not self.holding:
+            verb = "guide"  # "take Alex to the kitchen", "bring Alex to the kitchen"
+        if verb == "go":
+            if not s.places:
+                return False
+            self.go(s.places[-1])
+            return True
+        if verb == "find" and s.things:
+            if s.places:
+                self.go(s.places.pop(0))
+            self.add("findObj", **self.thing_arg(s.things[0]))
+            return True
+        if verb in ("take", "deliver", "place") and not self.fetch(s):
+            return False
+        if verb == "take":
+            dest = [p for p in s.places if "plcmt" in p.classes]
+            if dest:  # "take the mug from the table to the desk"
+                self.add("placeObjOnPlcmt", on=self.canon(dest[-1], "plcmt"))
+                self.holding = False
+            elif s.to_me:  # "fetch me an apple"
                 self.add("deliverObjToMe")
                 self.holding = False
             return True
         if verb == "deliver":
-            if not self.holding:
-                self.add("takeObj")
-                self.holding = True
-            if names and places:
-                self.add("deliverObjToNameAtBeac", name=_canon(self.lex, "name", names[0].value),
-                         room=_canon(self.lex, "room", places[-1].value))
-            elif places and "plcmt" in places[-1].classes and not to_me:
-                self.add("placeObjOnPlcmt", on=_canon(self.lex, "plcmt", places[-1].value))
+            if s.names and s.places:
+                self.add("deliverObjToNameAtBeac", name=self.canon(s.names[0], "name"),
+                         room=self.canon(s.places[-1], "room", "loc"))
+            elif s.places and "plcmt" in s.places[-1].classes and not s.to_me:
+                self.add("placeObjOnPlcmt", on=self.canon(s.places[-1], "plcmt"))
             else:
                 self.add("deliverObjToMe")
             self.holding = False
             return True
         if verb == "place":
-            dest = [p for p in places if "plcmt" in p.classes]
+            dest = [p for p in s.places if "plcmt" in p.classes]
             if not dest:
                 return False
-            if not self.holding:
-                self.add("takeObj")
-            self.add("placeObjOnPlcmt", on=_canon(self.lex, "plcmt", dest[-1].value))
+            self.add("placeObjOnPlcmt", on=self.canon(dest[-1], "plcmt"))
             self.holding = False
             return True
-        if verb in ("meet", "follow", "guide", "find") and (names or self.person or any(i.role == "them" for i in seg)):
-            if names:
-                if places and verb in ("meet", "find"):
-                    self.add("goToLoc", **self.place_arg(places[0]))
-                    places = places[1:]
-                self.add("meetName", name=_canon(self.lex, "name", names[0].value))
-                self.person = True
+        if verb == "count":
+            return self.count(s)
+        if verb == "tell" and s.to_me and not s.talk and self.clauses and self.clauses[-1]["kind"] in _REPORTS:
+            return True  # "... and tell me": counting and describing report back anyway
+        if verb == "greet":
+            if not (s.names and s.places):
+                return False
+            self.add("greetNameInRm", name=self.canon(s.names[0], "name"), room=self.to_place(s.places[0]))
+            self.person = True
+            return True
+        if verb in ("meet", "find", "follow", "guide", "tell", "answer"):
+            if verb in ("tell", "answer") and not (s.names or s.people or s.places):
+                pass  # talking to the person already found
+            elif not self.find_person(s):
+                return False
             if verb == "follow":
-                if places:
-                    self.add("followPrsToRoom", to=_canon(self.lex, "loc" if "loc" in places[-1].classes else "room",
-                                                          places[-1].value))
+                if s.places:
+                    self.add("followPrsToRoom", to=self.to_place(s.places[-1]))
                 else:
                     self.add("followPrs")
-            elif verb == "guide":
-                if not places:
+                return True
+            if verb == "guide":
+                if not s.places:
                     return False
-                self.add("guidePrsToBeacon", to=_canon(self.lex, "loc" if "loc" in places[-1].classes else "room",
-                                                       places[-1].value))
+                self.add("guidePrsToBeacon", to=self.to_place(s.places[-1]))
+                return True
+            if verb == "tell":
+                if not s.talk:
+                    return False
+                self.add("talkInfo", talk=s.talk[0].value)
+                return True
+            if verb == "answer":
+                if not (self.person or s.question):
+                    return False
+                self.add("answerQuestion", question="question")
+                return True
+            return True
+        return False
+
+    def count(self, s: _Segment) -> bool:
+        plcmt = [p for p in s.places if "plcmt" in p.classes]
+        if s.things and plcmt:
+            thing = s.things[0]
+            key = "category" if thing.classes & {"cat_plur", "cat_sing"} else "object"
+            value = self.canon(thing, "cat_plur", "cat_sing") if key == "category" else self.canon(thing, "obj")
+            self.add("countObjOnPlcmt", **{key: value, "on": self.canon(plcmt[-1], "plcmt")})
             return True
         return False
 
@@ -219,7 +354,7 @@ def understand(sentence: str, arena: Arena, lexicon: Lexicon) -> Understanding:
     content = [i for i in items if i.role not in ("filler", "struct", "sep")]
     known = [i for i in content if i.role != "unknown"]
     segs = _segments(items)
-    frames = _Frames(lexicon)
+    frames = _Frames(lexicon, arena)
     filled = sum(1 for s in segs if frames.fill(s))
     if not content or not segs or not frames.clauses:
         confidence = 0.0

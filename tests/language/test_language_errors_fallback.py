@@ -100,3 +100,39 @@ def test_refusal_lists_the_recognised_words(apartment):
 def test_fallback_never_claims_grammar(apartment):
     u = apartment.understand("Please go to the kitchen and find a cup, then bring it to me")
     assert u.method == "fallback" and u.grammar is None
+
+
+# Paraphrases in the style of the 2026 rulebook's LLM rephrasing (entities kept exact), with the
+# clause chain the fallback must fill; the full results are a golden file.
+PARAPHRASES = {
+    "Get me a cola from the kitchen": ["goToLoc", "findObj", "takeObj", "deliverObjToMe"],
+    "Go to the kitchen, find a cola, and bring it to me": ["goToLoc", "findObj", "takeObj", "deliverObjToMe"],
+    "Please navigate to the office, look for the waving person and answer their question":
+        ["goToLoc", "findPrs", "answerQuestion"],
+    "Could you tell me how many drinks are on the side table?": ["countObjOnPlcmt"],
+    "Count the snacks on the desk and tell me": ["countObjOnPlcmt"],
+    "Find Jamie in the bedroom and follow her": ["goToLoc", "meetName", "followPrs"],
+    "Put the spoon from the sink on the kitchen table": ["goToLoc", "findObj", "takeObj", "placeObjOnPlcmt"],
+    "I would like you to take a mug from the kitchen table to the desk":
+        ["goToLoc", "findObj", "takeObj", "placeObjOnPlcmt"],
+    "Say hello to Robin in the hallway": ["greetNameInRm"],
+    "Bring the apple to Morgan in the office": ["goToLoc", "findObj", "takeObj", "deliverObjToNameAtBeac"],
+    "Head to the living room and follow the person who is waving": ["goToLoc", "findPrs", "followPrs"],
+    "Go to the couch and tell the time to Alex": ["goToLoc", "meetName", "talkInfo"],
+}
+
+
+def test_paraphrase_set(apartment, golden):
+    out = {}
+    for sentence, chain in PARAPHRASES.items():
+        u = apartment.understand(sentence)
+        assert u.ok and u.method == "fallback", (sentence, u.as_json())
+        assert [c["kind"] for c in u.clauses] == chain, sentence
+        out[sentence] = u.as_json()
+    golden("language/fallback_paraphrases.json", out)
+
+
+def test_bring_the_apple_to_morgan_searches_where_apples_are(apartment):
+    u = apartment.understand("Bring the apple to Morgan in the office")
+    assert u.clauses[0] == {"kind": "goToLoc", "args": {"location": "coffee table"}}  # the fruits' place
+    assert u.clauses[-1] == {"kind": "deliverObjToNameAtBeac", "args": {"name": "Morgan", "room": "office"}}
