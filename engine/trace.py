@@ -128,8 +128,12 @@ class Tracer:
         self._buf: list[str] = []
         self._head = '{"v":1,"tick":0,"t":0.0,'
         self.closed = False
+        self._fd: int | None = None
+        if flush == "line" and self._owns:  # one write(2) per line, no Python buffering layers
+            self._file.flush()
+            self._fd = self._file.fileno()
         # `emit(fragment)` is what nodes bind; one list.append in tick mode.
-        self.emit = self._buf.append if flush == "tick" else self._emit_line
+        self.emit = self._buf.append if flush == "tick" else (self._emit_fd if self._fd is not None else self._emit_line)
 
     # -- fragments: the constant tail of a line, built once per node --------------------------
     @staticmethod
@@ -158,6 +162,9 @@ class Tracer:
             self._file.write(head + head.join(buf))
             buf.clear()
             self._file.flush()
+
+    def _emit_fd(self, fragment: str) -> None:
+        os.write(self._fd, (self._head + fragment).encode("utf-8"))  # type: ignore[arg-type]
 
     def _emit_line(self, fragment: str) -> None:
         self._file.write(self._head + fragment)
