@@ -226,3 +226,22 @@ def test_snapshot_is_published_per_tick_for_other_threads():
     assert q.snapshot().inbox == 1 and len(q.snapshot().pending) == 1  # applied at the next tick
     runner.step()
     assert [r.task.id for r in q.snapshot().records] == ["t1", "t2", "t3"]
+
+
+def test_many_appends_from_another_thread_all_run_in_order():
+    f = Factory({"a": ["succeeded"]})
+    q = TaskQueue(f, keep_alive=True)
+    runner = Runner(q, max_ticks=100_000)
+    runner.add_hook(lambda info: runner.cancel("all done") if len(q.snapshot().records) == 300 else None)
+
+    def repl():
+        for i in range(300):
+            q.append(T("a", i))
+
+    th = threading.Thread(target=repl)
+    th.start()
+    result = runner.run()
+    th.join()
+    assert result.reason == "all done"
+    assert [r.task.id for r in q.records] == [f"t{i}" for i in range(300)]
+    assert all(r.succeeded for r in q.records)
