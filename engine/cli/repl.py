@@ -198,7 +198,10 @@ class Session:
         u = self.front.understand(line)
         Renderer(self.out).show(u)
         if u.ok:
-            self.enqueue(u)
+            try:
+                self.enqueue(u)
+            except HomebotError as exc:  # e.g. the backend could not start: say so, carry on
+                self.out.print(f"not queued: {exc.render()}", markup=False)
         return True
 
     def switch_arena(self, path: str) -> None:
@@ -291,8 +294,12 @@ def run(args: argparse.Namespace) -> int:
                 continue
             if readline is not None and not interactive and line.strip():
                 readline.add_history(line)
-            if not session.handle(line):
-                break
+            try:
+                if not session.handle(line):
+                    break
+            except Exception as exc:  # noqa: BLE001 - a bug must not end the user's session
+                out.print(f"internal error: {type(exc).__name__}: {exc} (the REPL carries on; please report it)",
+                          markup=False)
     finally:
         _save_history(readline)
         session.close()

@@ -159,7 +159,9 @@ def words(sentence: str) -> list[tuple[str, int]]:
         elif w in _CONTRACTIONS:
             out.extend((part, start) for part in _CONTRACTIONS[w])
         elif "'" in w:
-            out.append((w.replace("'s", "s").replace("'", ""), start))
+            w = w.replace("'s", "s").replace("'", "")
+            if w:
+                out.append((w, start))
         else:
             out.append((w, start))
     return out

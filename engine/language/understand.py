@@ -179,15 +179,21 @@ class FrontEnd:
         for c in candidates:
             by_len.setdefault(len(c.split()), {})[c.lower()] = c
         scored: list[tuple[float, str]] = []
-        for start in (i, i - 1, i - 2):  # the slip may be the second word of a name ("kitchen tabel")
-            if start < 0:
+        for length, table in by_len.items():
+            probe = " ".join(ws[i:i + length])
+            for m in difflib.get_close_matches(probe, list(table), n=3, cutoff=0.7):
+                scored.append((difflib.SequenceMatcher(None, probe, m).ratio(), table[m]))
+        # The slip may be a later word of a name ("kitchen tabel"): the words before it must match.
+        for back in (1, 2):
+            if i - back < 0:
                 continue
-            for length, table in by_len.items():
-                if start + length <= i:
-                    continue
-                probe = " ".join(ws[start:start + length])
-                for m in difflib.get_close_matches(probe, list(table), n=3, cutoff=0.7):
-                    scored.append((difflib.SequenceMatcher(None, probe, m).ratio(), table[m]))
+            head = ws[i - back:i]
+            for c in candidates:
+                cw = c.lower().split()
+                if len(cw) > back and cw[:back] == head:
+                    ratio = difflib.SequenceMatcher(None, ws[i], cw[back]).ratio()
+                    if ratio >= 0.7:
+                        scored.append((ratio, c))
         scored.sort(key=lambda x: -x[0])
         return list(dict.fromkeys(name for _, name in scored))[:3]
 
@@ -207,9 +213,11 @@ class FrontEnd:
             word = lowered[f.index]
             pos = {"char": ws[f.index][1], "word": word, "index": f.index}
             near = self._near(lowered, f.index, f)
-            if f.known:
-                what = " or ".join(f.built.lexicon.describe(t) for t in f.known if t.startswith("W_")) or f"{word!r}"
+            what = " or ".join(f.built.lexicon.describe(t) for t in f.known if t.startswith("W_"))
+            if what:
                 error = f"{word!r} ({what}) does not fit at character {pos['char']}"
+            elif f.known:
+                error = f"{word!r} does not fit at character {pos['char']}"
             else:
                 error = f"unexpected word {word!r} at character {pos['char']}"
         hint_parts = []
