@@ -32,8 +32,12 @@ result and is not ticked again during this activation; reactive (``memory=False`
 finished children every tick, re-entering them, and counts only this tick's results. ``S`` and
 ``F`` are ``"all"``, ``"one"`` or a count N. It succeeds once S children succeeded; it fails
 once F children failed or once S successes can no longer be reached; the success test is made
-first. When it ends, every child still RUNNING is halted. The per-body-part machines of the
-paper (base, arm, head) are a ``Parallel`` of machines.
+first. ``S`` may instead name children (py_trees' ``SuccessOnSelected``): it succeeds when
+those all succeeded, whatever the others are still doing, and fails if one of them fails (or
+by the failure policy, which still counts every child). When it ends,
+every child still RUNNING is halted. The per-body-part machines of the paper (base, arm, head)
+are a ``Parallel`` of machines; ``success=["base"]`` ends the task when the base machine arrives
+and halts the head machine that was tracking the operator.
 
 Halting a composite halts its RUNNING children (each halts its own descendants first), so
 halting runs deepest first and every running skill gets ``terminate(HALTED)`` exactly once.
@@ -177,22 +181,40 @@ class Parallel(Composite):
     """Tick all children every tick; finish by the success and failure policies.
 
     Args:
-        success: ``"all"`` (default), ``"one"`` or N: how many children must succeed.
+        success: ``"all"`` (default), ``"one"``, N, or a list of child names that must succeed.
         failure: ``"one"`` (default), ``"all"`` or N: how many failures make it fail.
         memory: keep finished children's results (default) or re-tick them (reactive).
     """
 
-    __slots__ = ("success_policy", "failure_policy", "_need_s", "_need_f", "_results")
+    __slots__ = ("success_policy", "failure_policy", "_need_s", "_need_f", "_results", "_selected")
     kind = "parallel"
 
     def __init__(
-        self, name: str, children: Seq[Node], *, success: str | int = "all", failure: str | int = "one", memory: bool = True
+        self,
+        name: str,
+        children: Seq[Node],
+        *,
+        success: str | int | Seq[str] = "all",
+        failure: str | int = "one",
+        memory: bool = True,
     ) -> None:
         super().__init__(name, children, memory=memory)
         n = len(self._children)
         self.success_policy = success
         self.failure_policy = failure
-        self._need_s = _threshold(success, n, "success", name)
+        self._selected: tuple[int, ...] = ()
+        if isinstance(success, (list, tuple)):
+            names = [c.name for c in self._children]
+            unknown = [x for x in success if x not in names]
+            if not success or unknown:
+                raise HomebotError(
+                    f"parallel {name!r}: success policy names {unknown or 'no'} children",
+                    hint=f"name some of its children: {', '.join(names)}",
+                )
+            self._selected = tuple(names.index(x) for x in success)
+            self._need_s = n + 1  # the count test never fires; the selected test decides
+        else:
+            self._need_s = _threshold(success, n, "success", name)
         self._need_f = _threshold(failure, n, "failure", name)
         self._results: list[bool | None] = [None] * n
 
@@ -215,6 +237,15 @@ class Parallel(Composite):
                 ns += 1
             else:
                 nf += 1
+        if self._selected:
+            picked = [res[i] for i in self._selected]
+            if all(r is True for r in picked):
+                self._halt()
+                return SUCCEEDED
+            if any(r is False for r in picked) or nf >= self._need_f:
+                self._halt()
+                return FAILED
+            return RUNNING
         if ns >= self._need_s:
             self._halt()
             return SUCCEEDED

@@ -196,3 +196,22 @@ def test_composites_reject_duplicate_child_names_and_empty_children():
         Sequence("s", [probe("a", [S], j), probe("a", [S], j)])
     with pytest.raises(HomebotError, match="no children"):
         Fallback("f", [])
+
+
+def test_parallel_success_on_selected_children_halts_the_rest():
+    j = []
+    base = probe("base", [R, R, S], j)
+    head = probe("head", [R], j)  # tracks the operator forever
+    par = Parallel("body", [base, head], success=["base"])
+    run = runner_for(par)
+    assert [run.step() for _ in range(3)] == [R, R, S]
+    assert j[-1] == ("head", "terminate:halted")
+
+
+def test_parallel_success_on_selected_fails_when_a_selected_child_fails():
+    j = []
+    par = Parallel("body", [probe("base", [R, F], j), probe("head", [R], j)], success=["base"], failure="all")
+    run = runner_for(par)
+    assert [run.step() for _ in range(2)] == [R, F]
+    with pytest.raises(HomebotError, match="names \\['arm'\\] children"):
+        Parallel("p", [probe("a", [S], j)], success=["arm"])
