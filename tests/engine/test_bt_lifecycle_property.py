@@ -35,8 +35,8 @@ def trees(draw, journal, counter, depth=0) -> Node:
             return Fallback(fresh("fb"), kids, memory=draw(st.booleans()))
         if kind == "par":
             n = len(kids)
-            return Parallel(fresh("par"), kids, success=draw(st.integers(1, n)), failure=draw(st.integers(1, n)),
-                            memory=draw(st.booleans()))
+            success = draw(st.one_of(st.integers(1, n), st.lists(st.sampled_from([k.name for k in kids]), min_size=1, unique=True)))
+            return Parallel(fresh("par"), kids, success=success, failure=draw(st.integers(1, n)), memory=draw(st.booleans()))
         # a machine chaining its children; any non-success outcome ends it failed
         states = []
         for i, k in enumerate(kids):
