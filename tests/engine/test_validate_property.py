@@ -10,6 +10,7 @@ without an internal error: "validated" has to mean "sound".
 
 from __future__ import annotations
 
+import copy
 import shutil
 from pathlib import Path
 from typing import Any
@@ -69,11 +70,12 @@ def _mutate(data: Any, draw: Any) -> Any:
         other = draw(st.sampled_from(paths))
         try:
             oparent = _get(data, other[:-1])
-            parent[key], oparent[other[-1]] = oparent[other[-1]], parent[key]
+            a, b = copy.deepcopy(parent[key]), copy.deepcopy(oparent[other[-1]])
+            parent[key], oparent[other[-1]] = b, a
         except (KeyError, IndexError, TypeError):
-            parent[key] = draw(st.sampled_from(ODD_VALUES))
+            parent[key] = copy.deepcopy(draw(st.sampled_from(ODD_VALUES)))
     else:
-        parent[key] = draw(st.sampled_from(ODD_VALUES))
+        parent[key] = copy.deepcopy(draw(st.sampled_from(ODD_VALUES)))  # never share the module's objects
     return data
 
 
