@@ -36,7 +36,8 @@ target returns ``[]`` (batch: ``ok`` False and zeros), never NaN, never an excep
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, Sequence
 
 import numpy as np
 
@@ -136,6 +137,19 @@ def _wrap_near_np(theta: np.ndarray, seed: np.ndarray, lo: float, hi: float) -> 
     t = np.where(t < lo - LIMIT_EPS, t + TWO_PI, t)
     ok = (t >= lo - LIMIT_EPS) & (t <= hi + LIMIT_EPS)
     return np.clip(t, lo, hi), ok
+
+
+@dataclass(frozen=True)
+class BasePlacement:
+    """Result of :meth:`ArmKinematics.base_placement`: the base pose in ``map``, the arm's
+    configuration there (q[0] = 0), the wrist centre's forward distance ``u`` from the base
+    centre, and the interval of distances that also reach the target (the slack for base
+    positioning error along the approach)."""
+
+    base: Any
+    q: np.ndarray
+    u: float
+    reach_interval: tuple[float, float]
 
 
 class ArmKinematics:
@@ -407,6 +421,53 @@ class ArmKinematics:
         qN[~okN] = 0.0
         return qN, okN
 
+    def base_placement(self, T_map: np.ndarray, yaw: float, step: float = 0.005,
+                       seed: Sequence[float] | None = None) -> "BasePlacement | None":
+        """Where the base should stand, facing ``yaw``, to reach the map pose ``T_map`` with the
+        arm alone (theta1 = 0): the paper's decoupled grasp (section 4.3), "the base moves the
+        robot in front of the target so that the target and the gripper are aligned".
+
+        With theta1 = 0 the wrist centre lies in the arm's vertical plane, ``arm_plane_offset``
+        to the left of the base centre (the HSR's 0.078 m shoulder offset, 0 for the MSR-1), so
+        the lateral placement follows from the target; the forward distance ``u`` of the wrist
+        centre is swept in ``step`` increments and the middle of the widest reachable interval is
+        chosen, which leaves the most room for base position error. None if no distance works.
+        """
+        T_map = np.asarray(T_map, dtype=float)
+        Rw = T_map[:3, :3] @ self._Rp_T
+        pw = T_map[:3, 3] - Rw @ self._tp
+        c, s = math.cos(yaw), math.sin(yaw)
+        Rz_inv = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
+        R_b = Rz_inv @ T_map[:3, :3]
+        off = self.arm_plane_offset
+        us = np.arange(0.0, self.max_reach + step, step)
+        sd = self.default_seed.copy() if seed is None else np.asarray(seed, dtype=float).copy()
+        sd[0] = 0.0
+        feasible: list[np.ndarray | None] = []
+        for u in us:
+            T_b = np.eye(4)
+            T_b[:3, :3] = R_b
+            T_b[:3, 3] = [u, off, pw[2]] + R_b @ self._Rp_T @ self._tp
+            sols = [q for q in self.ik(T_b, seed=sd) if abs(q[0]) < 1e-9]
+            feasible.append(sols[0] if sols else None)
+        best, run = (0, -1), None
+        for i, q in enumerate(feasible + [None]):
+            if q is not None and run is None:
+                run = i
+            elif q is None and run is not None:
+                if i - run > best[1] - best[0] + 1:
+                    best = (run, i - 1)
+                run = None
+        if best[1] < 0:
+            return None
+        mid = (best[0] + best[1]) // 2
+        u = float(us[mid])
+        bx = pw[0] - (c * u - s * off)
+        by = pw[1] - (s * u + c * off)
+        from robots.hal import Pose2D
+
+        return BasePlacement(Pose2D(float(bx), float(by), yaw), feasible[mid], u, (float(us[best[0]]), float(us[best[1]])))
+
     def ik_path(self, Ts: np.ndarray, seed: Sequence[float] | None = None, max_step: float = 0.5
                 ) -> tuple[np.ndarray, bool]:
         """Joint waypoints for a sequence of poses (N, 4, 4), each solved nearest the previous one.
@@ -516,6 +577,8 @@ class HSRKinematics(ArmKinematics):
         self.ax, self.d = ax, d
         self.rho = math.hypot(ax, d)
         self.alpha = math.atan2(ax, d)
+        self.arm_plane_offset = self.sy
+        self.max_reach = self.sx + self.rho
 
     @classmethod
     def from_parameters(cls, d_arm: float, d_wrist: float, sx: float = 0.0, sy: float = 0.0, h: float = 0.0,
@@ -529,6 +592,7 @@ class HSRKinematics(ArmKinematics):
         ArmKinematics.__init__(k, desc, arm_axes=("z", "y", "z", "y", "z"))
         k.sx, k.sy, k.h, k.ax, k.d = sx, sy, h, ax, d_arm
         k.rho, k.alpha = math.hypot(ax, d_arm), math.atan2(ax, d_arm)
+        k.arm_plane_offset, k.max_reach = sy, sx + k.rho
         k._set_palm(xyz_rpy_matrix((palm_x, 0.0, d_wrist), (0.0, 0.0, palm_yaw)))
         return k
 
@@ -615,6 +679,8 @@ class MSR1Kinematics(ArmKinematics):
         self.du = _origin(desc, wr, "z", "d_UARM along the arm")[2]
         _origin(desc, wp, "", "the wrist axes intersect")
         _origin(desc, hr, "", "the wrist axes intersect")
+        self.arm_plane_offset = 0.0
+        self.max_reach = self.dl + self.du
 
     def _arm_fk(self, th: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         t1, t2, t3 = th[:, 0], th[:, 1], th[:, 2]

@@ -382,3 +382,32 @@ def test_ik_path_follows_a_line_without_branch_flips():
     far = line_poses(T0, (1.0, 0.0, 0.0), 2.0, 40)  # runs out of reach part way
     Q2, ok2 = k.ik_path(far, seed=q0)
     assert not ok2 and 0 < len(Q2) < 41
+
+
+@pytest.mark.parametrize("name", ROBOTS)
+def test_base_placement_reaches_the_target_with_the_arm_alone(name):
+    from robots.hal import Pose2D
+
+    k = kin(name)
+    rng = np.random.default_rng(17)
+    front = np.array([[0, 0, 1.0], [0, -1.0, 0], [1.0, 0, 0]])  # palm z along map x
+    for _ in range(20):
+        yaw = rng.uniform(-math.pi, math.pi)
+        T = np.eye(4)
+        T[:3, :3] = Rz(yaw)[:3, :3] @ front
+        T[:3, 3] = (rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(0.3, 0.9))
+        placement = k.base_placement(T, yaw=yaw)
+        assert placement is not None and placement.q[0] == 0.0
+        T_base = np.linalg.inv(placement.base.matrix()) @ T
+        dp, dr = pose_error(k.fk(placement.q), T_base)
+        assert dp < TOL and dr < TOL
+        lo, hi = placement.reach_interval
+        assert lo < hi
+        # backing the base off along the approach by up to the slack keeps the target reachable
+        assert lo <= placement.u <= hi
+        for u in (lo + 1e-3, hi - 1e-3):
+            back = placement.base.compose(Pose2D(placement.u - u, 0.0, 0.0))
+            assert k.ik(np.linalg.inv(back.matrix()) @ T)
+    high = np.eye(4)
+    high[:3, 3] = (1.0, 0.0, 3.0)
+    assert k.base_placement(high, yaw=0.0) is None
