@@ -159,16 +159,16 @@ class Runner:
             s = self.root.tick()
             if self.backend is not None:
                 self.backend.step(clock.period)
-        except BaseException as exc:
+            self.status = s
+            self.ticks += 1
+            clock.advance()
+            if self.hooks:
+                info = TickInfo(self.ticks - 1, clock.now(), s, active_paths(self.root), self.root if self._is_queue else None)
+                for h in self.hooks:
+                    h(info)
+        except BaseException as exc:  # a skill, the backend or a hook failed: clean up first
             self._abort(exc)
             raise
-        self.status = s
-        self.ticks += 1
-        clock.advance()
-        if self.hooks:
-            info = TickInfo(self.ticks - 1, clock.now(), s, active_paths(self.root), self.root if self._is_queue else None)
-            for h in self.hooks:
-                h(info)
         tracer.end_tick()
         return s
 

@@ -280,3 +280,25 @@ def test_a_skill_that_cannot_start_is_neither_initialised_nor_terminated():
     assert Runner(SkillNode(Grip, name="grip")).run().outcome == FAILED
     assert Runner(SkillNode(NoHead, name="look")).run().outcome == FAILED
     assert calls == []
+
+
+def test_a_failing_hook_or_backend_still_halts_the_tree():
+    j = []
+
+    def bad_hook(info):
+        raise ValueError("view crashed")
+
+    with pytest.raises(ValueError):
+        Runner(probe("drive", ["running"], j), hooks=[bad_hook]).run()
+    assert j[-1] == ("drive", "terminate:halted")
+
+    class Crashy:
+        robot = None
+        world_path = None
+
+        def step(self, dt):
+            raise HomebotError("simulator lost its connection")
+
+    with pytest.raises(HomebotError, match="lost its connection"):
+        Runner(probe("drive2", ["running"], j), backend=Crashy()).run()
+    assert j[-1] == ("drive2", "terminate:halted")
