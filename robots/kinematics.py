@@ -1,5 +1,9 @@
 """Forward and analytic inverse kinematics of the HSR and MSR-1 arms (paper section 4.2).
 
+This module holds what both chains share (transforms, the spherical wrist, limit filtering, seed
+ordering, the batch driver, Cartesian paths, base placement); the chain-specific position
+sub-problems live in :mod:`robots.hsr.kinematics` and :mod:`robots.msr1.kinematics`.
+
 Both arms are treated, as in the paper, as 6-DOF chains that start with the base yaw theta1:
 
 * HSR, eq. (1) generalised to the real offsets of ``hsrb_description``::
@@ -533,7 +537,7 @@ class ArmKinematics:
         raise NotImplementedError
 
 
-def _origin(desc: "RobotDescription", joint: str, free: str, what: str) -> tuple[float, float, float]:
+def chain_origin(desc: "RobotDescription", joint: str, free: str, what: str) -> tuple[float, float, float]:
     """A joint's origin xyz, checking that it has no rotation and only the offsets ``free`` allows."""
     j = desc.joints[joint]
     if any(abs(a) > 1e-12 for a in j.rpy):
@@ -546,208 +550,15 @@ def _origin(desc: "RobotDescription", joint: str, free: str, what: str) -> tuple
     return j.xyz
 
 
-# ---------------------------------------------------------------------------------------------
-# HSR: eq. (1), (3)-(8) generalised to the shoulder, arm-roll and palm offsets
-# ---------------------------------------------------------------------------------------------
-
-
-class HSRKinematics(ArmKinematics):
-    """The HSR's RPRRRR chain (base yaw, lift, arm flex, arm roll, wrist flex, wrist roll).
-
-    Derivation of the position part (eq. (4)-(6) generalised). The wrist centre in the base
-    frame is ``Rz(t1) [u, sy, h + l1 - ax sin t2 + d cos t2]`` with
-    ``u = sx + ax cos t2 + d sin t2``. Its horizontal distance r gives ``u = ±sqrt(r^2 - sy^2)``
-    and ``t1 = atan2(Y, X) - atan2(sy, u)`` (eq. (4) less the lateral offset's angle); then
-    ``ax cos t2 + d sin t2 = u - sx`` is ``rho sin(t2 + alpha) = u - sx`` with
-    ``rho = hypot(ax, d)``, ``alpha = atan2(ax, d)``: two t2 (eq. (5)/(6)), and l1 follows.
-    With sx = sy = ax = h = 0 these are the paper's equations term by term.
-    """
-
-    def __init__(self, desc: "RobotDescription") -> None:
-        super().__init__(desc, arm_axes=("z", "y", "z", "y", "z"))
-        lift, flex, roll, wflex, wroll = desc.arm_joint_names
-        lx, ly, lz = _origin(desc, lift, "xyz", "the lift rides straight up")
-        fx, fy, fz = _origin(desc, flex, "xyz", "shoulder offset")
-        ax, _, d = _origin(desc, roll, "xz", "arm roll offset along the arm")
-        _origin(desc, wflex, "", "the wrist axes intersect")
-        _origin(desc, wroll, "", "the wrist axes intersect")
-        if desc.joints[lift].type != "prismatic":
-            raise HomebotError(f"{desc.source}: {lift!r} must be prismatic for the hsr chain")
-        self.sx, self.sy, self.h = lx + fx, ly + fy, lz + fz
-        self.ax, self.d = ax, d
-        self.rho = math.hypot(ax, d)
-        self.alpha = math.atan2(ax, d)
-        self.arm_plane_offset = self.sy
-        self.max_reach = self.sx + self.rho
-
-    @classmethod
-    def from_parameters(cls, d_arm: float, d_wrist: float, sx: float = 0.0, sy: float = 0.0, h: float = 0.0,
-                        ax: float = 0.0, palm_x: float = 0.0, palm_yaw: float = 0.0,
-                        base: "RobotDescription | None" = None) -> "HSRKinematics":
-        """A chain with the given constants (for the zero-offset reduction to the paper's eq.)."""
-        from robots import load_robot
-
-        desc = base or load_robot("hsr")
-        k = cls.__new__(cls)
-        ArmKinematics.__init__(k, desc, arm_axes=("z", "y", "z", "y", "z"))
-        k.sx, k.sy, k.h, k.ax, k.d = sx, sy, h, ax, d_arm
-        k.rho, k.alpha = math.hypot(ax, d_arm), math.atan2(ax, d_arm)
-        k.arm_plane_offset, k.max_reach = sy, sx + k.rho
-        k._set_palm(xyz_rpy_matrix((palm_x, 0.0, d_wrist), (0.0, 0.0, palm_yaw)))
-        return k
-
-    def _arm_fk(self, th: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        t1, l1, t2 = th[:, 0], th[:, 1], th[:, 2]
-        c1, s1, c2, s2 = np.cos(t1), np.sin(t1), np.cos(t2), np.sin(t2)
-        u = self.sx + self.ax * c2 + self.d * s2
-        z = self.h + l1 - self.ax * s2 + self.d * c2
-        p = np.stack([c1 * u - s1 * self.sy, s1 * u + c1 * self.sy, z], -1)
-        return _rz(t1) @ _ry(t2), p
-
-    def _arm_branches(self, X: float, Y: float, Z: float, sth: list[float]) -> list[tuple[float, float, float, float]]:
-        sy, sx, rho, alpha = self.sy, self.sx, self.rho, self.alpha
-        r2 = X * X + Y * Y
-        u2 = r2 - sy * sy
-        if u2 < -1e-12:
-            return []
-        u0 = math.sqrt(max(u2, 0.0))
-        phi = math.atan2(Y, X)
-        tlo2, thi2, tlo1, thi1 = self._tlo[2], self._thi[2], self._tlo[1], self._thi[1]
-        out = []
-        for u in ((u0, -u0) if u0 > 1e-12 else (u0,)):
-            if r2 < 1e-24:  # wrist centre on the yaw axis (needs sy = 0): keep the seed's yaw
-                t1 = sth[0]
-            else:
-                t1 = phi - math.atan2(sy, u)
-            w = (u - sx) / rho
-            if w > 1.0 + 1e-12 or w < -1.0 - 1e-12:
-                continue
-            a = math.asin(min(max(w, -1.0), 1.0))
-            for t2 in ((a - alpha, math.pi - a - alpha) if abs(abs(a) - math.pi / 2) > 1e-12 else (a - alpha,)):
-                t2w = _wrap_near(t2, sth[2], tlo2, thi2)
-                if t2w is None:
-                    continue
-                l1 = Z - self.h + self.ax * math.sin(t2w) - self.d * math.cos(t2w)
-                if l1 < tlo1 - LIMIT_EPS or l1 > thi1 + LIMIT_EPS:
-                    continue
-                out.append((t1, l1, t2w, t2w))
-        return out
-
-    def _arm_branches_np(self, X, Y, Z, sth):
-        N = len(X)
-        sy, sx, rho, alpha = self.sy, self.sx, self.rho, self.alpha
-        r2 = X * X + Y * Y
-        u2 = r2 - sy * sy
-        reach = u2 >= -1e-12
-        u0 = np.sqrt(np.maximum(u2, 0.0))
-        phi = np.arctan2(Y, X)
-        u = np.stack([u0, -u0], 1)  # (N, 2)
-        t1 = phi[:, None] - np.arctan2(sy, u)
-        t1 = np.where(r2[:, None] < 1e-24, sth[:, :1], t1)
-        w = (u - sx) / rho
-        wok = (w <= 1.0 + 1e-12) & (w >= -1.0 - 1e-12)
-        a = np.arcsin(np.clip(w, -1.0, 1.0))
-        t2 = np.stack([a - alpha, math.pi - a - alpha], 2)  # (N, 2, 2)
-        t2 = t2 - TWO_PI * np.round(t2 / TWO_PI)
-        l1 = Z[:, None, None] - self.h + self.ax * np.sin(t2) - self.d * np.cos(t2)
-        ok = np.broadcast_to((reach[:, None] & wok)[:, :, None], (N, 2, 2)).copy()
-        ok[:, 1, :] &= u0[:, None] > 1e-12  # u = -0 duplicates u = +0
-        t1b = np.broadcast_to(t1[:, :, None], (N, 2, 2))
-        th = np.stack([t1b, l1, t2, t2], -1).reshape(N, 4, 4)
-        return th, ok.reshape(N, 4)
-
-
-# ---------------------------------------------------------------------------------------------
-# MSR-1: eq. (2), (9)-(11)
-# ---------------------------------------------------------------------------------------------
-
-
-class MSR1Kinematics(ArmKinematics):
-    """The MSR-1's RRRRRR chain (virtual base yaw, shoulder pitch, elbow pitch, wrist roll,
-    wrist pitch, hand roll). The shoulder sits on the yaw axis at height h, as eq. (2) assumes.
-
-    Eq. (9) is the elbow-up branch; the elbow-down branch negates t3 and adds the same shoulder
-    correction instead of subtracting it; the "reach behind" branch turns the yaw by pi and
-    negates the horizontal distance.
-    """
-
-    def __init__(self, desc: "RobotDescription") -> None:
-        super().__init__(desc, arm_axes=("y", "y", "z", "y", "z"))
-        sh, el, wr, wp, hr = desc.arm_joint_names
-        self.h = _origin(desc, sh, "z", "the shoulder is on the yaw axis, eq. (2)")[2]
-        self.dl = _origin(desc, el, "z", "d_LARM along the arm")[2]
-        self.du = _origin(desc, wr, "z", "d_UARM along the arm")[2]
-        _origin(desc, wp, "", "the wrist axes intersect")
-        _origin(desc, hr, "", "the wrist axes intersect")
-        self.arm_plane_offset = 0.0
-        self.max_reach = self.dl + self.du
-
-    def _arm_fk(self, th: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        t1, t2, t3 = th[:, 0], th[:, 1], th[:, 2]
-        x = self.dl * np.sin(t2) + self.du * np.sin(t2 + t3)
-        z = self.h + self.dl * np.cos(t2) + self.du * np.cos(t2 + t3)
-        p = np.stack([np.cos(t1) * x, np.sin(t1) * x, z], -1)
-        return _rz(t1) @ _ry(t2 + t3), p
-
-    def _arm_branches(self, X: float, Y: float, Z: float, sth: list[float]) -> list[tuple[float, float, float, float]]:
-        dl, du = self.dl, self.du
-        z = Z - self.h
-        r = math.hypot(X, Y)
-        if r < 1e-12:
-            yaws = ((sth[0], 0.0),)
-        else:
-            phi = math.atan2(Y, X)
-            yaws = ((phi, r), (phi + math.pi, -r))
-        D2 = r * r + z * z
-        c3 = (D2 - dl * dl - du * du) / (2.0 * dl * du)
-        if c3 > 1.0 + 1e-12 or c3 < -1.0 - 1e-12:
-            return []
-        e = math.acos(min(max(c3, -1.0), 1.0))
-        s1, s2 = sth[1], sth[2]
-        lo1, hi1, lo2, hi2 = self._tlo[1], self._thi[1], self._tlo[2], self._thi[2]
-        out = []
-        for t1, rho in yaws:
-            beta = math.atan2(rho, z)
-            for t3 in ((e, -e) if e > 1e-12 else (e,)):
-                t2 = beta - math.atan2(du * math.sin(t3), dl + du * math.cos(t3))
-                t2w = t2 if (-PI <= t2 - s1 <= PI and lo1 <= t2 <= hi1) else _wrap_near(t2, s1, lo1, hi1)
-                if t2w is None:
-                    continue
-                t3w = t3 if (-PI <= t3 - s2 <= PI and lo2 <= t3 <= hi2) else _wrap_near(t3, s2, lo2, hi2)
-                if t3w is None:
-                    continue
-                out.append((t1, t2w, t3w, t2w + t3w))
-        return out
-
-    def _arm_branches_np(self, X, Y, Z, sth):
-        N = len(X)
-        dl, du = self.dl, self.du
-        z = Z - self.h
-        r = np.hypot(X, Y)
-        phi = np.where(r < 1e-12, sth[:, 0], np.arctan2(Y, X))
-        t1 = np.stack([phi, phi + math.pi], 1)  # (N, 2)
-        rho = np.stack([r, -r], 1)
-        c3 = (r * r + z * z - dl * dl - du * du) / (2.0 * dl * du)
-        reach = (c3 <= 1.0 + 1e-12) & (c3 >= -1.0 - 1e-12)
-        e = np.arccos(np.clip(c3, -1.0, 1.0))
-        t3 = np.stack([e, -e], 1)  # (N, 2)
-        beta = np.arctan2(rho, z[:, None])  # (N, 2)
-        t2 = beta[:, :, None] - np.arctan2(du * np.sin(t3), dl + du * np.cos(t3))[:, None, :]  # (N, yaw, elbow)
-        t2 = t2 - TWO_PI * np.round(t2 / TWO_PI)
-        t3b = np.broadcast_to(t3[:, None, :], (N, 2, 2))
-        ok = np.broadcast_to(reach[:, None, None], (N, 2, 2)).copy()
-        ok[:, 1, :] &= (r > 1e-12)[:, None]
-        ok[:, :, 1] &= (e > 1e-12)[:, None]
-        t1b = np.broadcast_to(t1[:, :, None], (N, 2, 2))
-        th = np.stack([t1b, t2, t3b, t2 + t3b], -1).reshape(N, 4, 4)
-        return th, ok.reshape(N, 4)
-
-
 def build_kinematics(desc: "RobotDescription") -> ArmKinematics:
     """The kinematics of ``desc``'s arm chain (``arm.chain`` in the parameter file)."""
     chain = desc.data.arm.chain
     if chain == "hsr":
+        from robots.hsr.kinematics import HSRKinematics
+
         return HSRKinematics(desc)
     if chain == "msr1":
+        from robots.msr1.kinematics import MSR1Kinematics
+
         return MSR1Kinematics(desc)
     raise HomebotError(f"{desc.source}: unknown arm chain {chain!r}", hint="use hsr or msr1")  # pragma: no cover

@@ -11,7 +11,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import robots
-from robots.kinematics import HSRKinematics, pose_error
+from robots.hsr.kinematics import HSRKinematics
+from robots.kinematics import pose_error
 
 ROBOTS = ["hsr", "msr1"]
 TOL = 1e-9
