@@ -69,6 +69,12 @@ gpsrcmdgen:      # kyordhel/GPSRCmdGen, 2016-2019 (the 2018 Montreal competition
   three: [three]
   pron_obj: [it]
   pron_pers: [him, her, them]
+  abspos: [left most, right most, leftmost, rightmost]
+  relpos: [at the left of, at the right of, on top of, above, behind, under, next to]
+  garbage: [garbage, junk, trash, litter, rubbish]
+  v_dump: [dump, take out, throw away, get rid of]
+  v_introduce: [introduce]
+  v_serve: [serve, offer]
 
 fallback:        # paraphrases the grammars do not cover (2026 LLM rephrasing, free wording)
   # verb -> action frame; the frames are filled with current-generation clause kinds

@@ -205,3 +205,86 @@ def _guide_incomplete(c: Context, a: dict) -> None:
     c.find_person(a, ANSWER)
     c.add("guide", person=c.them, to=a["to"])
     c.place = a["to"]
+
+
+# ---- $complexman ---------------------------------------------------------------------------------
+
+@expands("bringMeAbsPosObjFromPlcmt", "bringMeRelPosObjFromPlcmt", "bringMePropObjFromPlcmt")
+def _bring_me_described(c: Context, a: dict) -> None:
+    """The object is picked out by where it stands or by a property, not by its name."""
+    c.go(a["from"])
+    keys = ("position", "relation", "reference", "property", "category")
+    c.add("find_object", **{k: a[k] for k in keys if k in a}, where=a["from"])
+    c.it = "$it"
+    c.add("pick", object=c.it)
+    _deliver(c, {})
+
+
+def _garbage_place(c: Context) -> str:
+    """Where garbage goes: a bin of the arena, else out through the exit or the entrance."""
+    names = [loc.name for loc in c.arena.locations] if c.arena is not None else []
+    for words in (("trash", "bin", "garbage", "waste"), ("exit",), ("entrance",)):
+        for name in names:
+            if any(w in name.lower() for w in words):
+                return name
+    return "outside"
+
+
+@expands("takeOutGarbage")
+def _take_out_garbage(c: Context, a: dict) -> None:
+    c.add("find_object", category="garbage")
+    c.place = None
+    c.add("pick", object="$it")
+    where = _garbage_place(c)
+    c.go(where)
+    c.add("place", object="$it", on=where)
+
+
+# ---- $followout and $partyhost ---------------------------------------------------------------------
+
+@expands("followNameOutThenGuideBack", "followNameOutThenGoRoom")
+def _follow_out(c: Context, a: dict) -> None:
+    c.go(a["location"])
+    c.find_person(a, a["location"])
+    c.add("follow", person=c.them)
+    c.place = None
+    if "room" in a:
+        c.go(a["room"])
+    else:
+        c.add("guide", person=c.them, to=a["location"])
+        c.place = a["location"]
+
+
+@expands("meetNameAtDoorIntroduceToPeople")
+def _introduce_to_people(c: Context, a: dict) -> None:
+    c.go(a["location"])
+    c.find_person(a, a["location"])
+    guest = c.them
+    c.add("guide", person=guest, to=a["room"])
+    c.place = a["room"]
+    c.add("say", info=f"introduce {guest}", to="everyone")
+
+
+@expands("meetNameAtBeacAskToLeave")
+def _ask_to_leave(c: Context, a: dict) -> None:
+    c.go(a["location"])
+    c.find_person(a, a["location"])
+    c.add("say", info="ask to leave", to=c.them)
+
+
+@expands("meetNameAtBeacIntroduceToName")
+def _introduce_to_name(c: Context, a: dict) -> None:
+    c.go(a["location"])
+    c.find_person({"name": a["name"]}, a["location"])
+    guest = c.them
+    c.add("guide", person=guest, to=a["at"])
+    c.place = a["at"]
+    c.find_person({"name": a["to"]}, a["at"])
+    c.add("say", info=f"introduce {guest}", to=a["to"])
+
+
+@expands("serveDrinksSnacksToPeople")
+def _serve(c: Context, a: dict) -> None:
+    """One round of serving: the machine of ``serve`` asks each person and brings their choice."""
+    c.go(a["room"])
+    c.add("serve", category=a["category"], where=a["room"], candidates=_default_places(c, a))

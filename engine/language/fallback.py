@@ -9,8 +9,9 @@ grammars fail, this module:
    and connectives of ``grammars/vocabulary.yaml``'s ``fallback`` section;
 3. splits at the connectives ("and", "then", commas) and fills one or more current-generation
    clause frames per segment from its verb and the vocabulary around it;
-4. scores the result: the share of content words it accounted for, times the share of segments
-   it could fill. Below :data:`THRESHOLD` it refuses and says what it did recognise.
+4. scores the result: the squared share of content words it accounted for, times the share of
+   segments it could fill, halved for each unknown word that looks like a misheard arena name.
+   Below :data:`THRESHOLD` it refuses and says what it did recognise.
 
 The result is marked ``"method": "fallback"`` with its confidence, so nothing is guessed silently.
 """
@@ -359,7 +360,8 @@ def understand(sentence: str, arena: Arena, lexicon: Lexicon) -> Understanding:
     if not content or not segs or not frames.clauses:
         confidence = 0.0
     else:
-        confidence = len(known) / len(content) * filled / len(segs)
+        # Squared: one unknown content word in five (0.8) is already below the threshold.
+        confidence = (len(known) / len(content)) ** 2 * filled / len(segs)
         # An unknown word that looks like an arena name ("tabel") is a misheard name, not filler:
         # filling the frame without it would guess a different place or object.
         misheard = [i for i in content if i.role == "unknown" and _looks_like_vocabulary(i.value, lexicon)]

@@ -103,6 +103,16 @@ GPSRCMDGEN: dict[str, Renames] = {
     "bringMeObjCatIncomplete": {},
     "deliverObjCatToSomeoneIncomplete": {},
     "meetNameAtBeacGuideToTaxi": {},
+    "bringMeAbsPosObjFromPlcmt": {"plcmt": ["from"]},
+    "bringMeRelPosObjFromPlcmt": {"plcmt": ["from"], "obj": ["reference"]},
+    "bringMePropObjFromPlcmt": {"plcmt": ["from"]},
+    "takeOutGarbage": {},
+    "followNameOutThenGuideBack": {},
+    "followNameOutThenGoRoom": {},
+    "meetNameAtDoorIntroduceToPeople": {},
+    "meetNameAtBeacAskToLeave": {},
+    "meetNameAtBeacIntroduceToName": {"name": ["name", "to"], "loc": ["location", "at"]},
+    "serveDrinksSnacksToPeople": {},
 }
 
 GRAMMARS: dict[str, dict[str, Renames]] = {"gpsr": CURRENT, "gpsrcmdgen": GPSRCMDGEN}

@@ -40,6 +40,7 @@ SLOT_KEYS: dict[str, str] = {
     "clothes_plur": "clothes", "pers_info": "info", "comparative": "property", "talk": "talk",
     "question": "question", "gender": "gender", "gender_plur": "gender", "pose": "pose",
     "gesture": "gesture", "three": "count", "pron_obj": "pronoun", "pron_pers": "pronoun",
+    "abspos": "position", "relpos": "relation", "garbage": "garbage",
 }
 
 
@@ -122,7 +123,8 @@ CLASS_WORDS: dict[str, str] = {
     "talk": "a talk topic (the time, something about yourself...)", "question": "question or quiz",
     "polite": "please / could you", "gender": "man, woman...", "gender_plur": "men, women...",
     "pose": "sitting, standing, lying", "gesture": "waving, pointing...", "three": "three",
-    "pron_obj": "it", "pron_pers": "him, her or them",
+    "pron_obj": "it", "pron_pers": "him, her or them", "abspos": "left most or right most",
+    "relpos": "on top of, behind, at the left of...", "garbage": "garbage, junk, trash",
 }
 for _k in ("take", "place", "deliver", "bring", "go", "find", "talk", "answer", "meet", "tell", "greet",
            "count", "follow", "guide"):

@@ -390,6 +390,56 @@ CMDGEN: dict[str, list[str]] = {
         "Please meet Jamie at the couch and escort her to her taxi",
         "Meet Sam at the coat rack, and lead them to their uber",
     ],
+    "bringMeAbsPosObjFromPlcmt": [
+        "Give me the left most object from the side table",
+        "Could you bring me the right most object from the desk",
+        "Please give me the left most object from the kitchen table",
+    ],
+    "bringMeRelPosObjFromPlcmt": [
+        "Bring me the object on top of the cola from the side table",
+        "Could you give me the object at the left of the apple from the coffee table",
+        "Please bring me the object behind the mug from the kitchen table",
+    ],
+    "bringMePropObjFromPlcmt": [
+        "Bring me the biggest object from the desk",
+        "Could you give me the lightest fruit from the coffee table",
+        "Please bring me the heaviest drink from the refrigerator",
+    ],
+    "takeOutGarbage": [
+        "Could you dump the junk",
+        "Please take out the garbage",
+        "Robot please throw away the trash",
+    ],
+    "followNameOutThenGuideBack": [
+        "Could you please meet Alex at the sink, follow her, and take her back",
+        "Meet Jamie at the entrance, follow him and guide him back",
+        "Please contact Sam at the couch, follow them, and escort them back",
+    ],
+    "followNameOutThenGoRoom": [
+        "Meet Alex at the entrance, follow him, and go to the kitchen",
+        "Could you meet Jamie at the couch, follow her, and navigate to the office",
+        "Please contact Robin at the desk, follow them and go to the bedroom",
+    ],
+    "meetNameAtDoorIntroduceToPeople": [
+        "Meet Alex at the entrance and introduce him to everyone in the living room",
+        "Could you meet Jamie at the entrance, and introduce her to everyone in the kitchen",
+        "Please contact Sam at the coat rack and introduce them to everyone in the office",
+    ],
+    "meetNameAtBeacAskToLeave": [
+        "Meet Alex at the couch and ask him to leave",
+        "Could you contact Jamie at the desk, and ask her to leave",
+        "Please meet Robin at the bed and ask them to leave",
+    ],
+    "meetNameAtBeacIntroduceToName": [
+        "Meet Alex at the entrance and introduce him to Jamie at the couch",
+        "Could you contact Sam at the desk and introduce her to Robin at the bed",
+        "Please meet Morgan at the coat rack, and introduce them to Taylor at the sink",
+    ],
+    "serveDrinksSnacksToPeople": [
+        "Serve drinks to everyone in the living room",
+        "Could you offer snacks to everyone in the kitchen",
+        "Please serve fruits to everyone in the office",
+    ],
 }
 
 
