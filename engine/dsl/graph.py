@@ -203,7 +203,8 @@ def build_graph(mf: MissionFile) -> Graph:
 
 # -- renderers ------------------------------------------------------------------------------------------
 def _q(text: str) -> str:
-    return text.replace("\\", "\\\\").replace('"', '\\"')
+    """A DOT string body: backslashes and quotes escaped, line breaks as DOT's centred ``\\n``."""
+    return text.replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n")
 
 
 def to_dot(graph: Graph, visited: dict[str, str] | None = None) -> str:
@@ -235,10 +236,10 @@ def to_dot(graph: Graph, visited: dict[str, str] | None = None) -> str:
         else:
             lines.append(f"{indent}subgraph cluster_{c.id} {{")
             inner = indent + "  "
-            extra = f', fillcolor="{fills[c.kind]}"' if c.kind in fills else ""
+            extra = f' fillcolor="{fills[c.kind]}";' if c.kind in fills else ""
             if c.id in visited:
-                extra = f', color="{_colour(visited[c.id])}", penwidth=3'
-            lines.append(f'{inner}label="{_q(c.label)}"; style="{styles.get(c.kind, "rounded")}"{extra};')
+                extra = f' color="{_colour(visited[c.id])}"; penwidth=3;'
+            lines.append(f'{inner}label="{_q(c.label)}"; style="{styles.get(c.kind, "rounded")}";{extra}')
         for n in c.nodes:
             node(n, inner)
         for sub in c.clusters:
