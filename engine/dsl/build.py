@@ -141,8 +141,10 @@ class Builder:
         return ForceOutcome(name, inner_node, state.outcome)
 
     def _remapped_skill(self, cls: type, params: dict[str, Any], remap: dict[str, str], name: str) -> Node:
-        ports_in = {k: v for k, v in cls.inputs.items() if k in remap}
-        ports_out = {k: v for k, v in cls.outputs.items() if k in remap}
+        # every declared port passes through (identity unless remapped), so an output that is not
+        # remapped still lands in the enclosing scope instead of the wrapper's own
+        ports_in = dict(cls.inputs)
+        ports_out = dict(cls.outputs)
         leaf = SkillNode(cls, params, name=cls.name)
         outcomes = tuple(cls.outcomes)
         return StateMachine(name, [State(leaf, {o: o for o in outcomes})], initial=cls.name, outcomes=outcomes,

@@ -27,6 +27,18 @@ class Detect(Skill):
         return SUCCEEDED
 
 
+class Measure(Skill):
+    """Two outputs: a test of remapping one and not the other."""
+
+    name = "measure"
+    outputs = {"width": float, "height": float}
+
+    def update(self) -> str:
+        self.write("width", 0.5)
+        self.write("height", 1.25)
+        return SUCCEEDED
+
+
 class Announce(Skill):
     """Reads its input port ``what`` and logs it."""
 
@@ -38,7 +50,7 @@ class Announce(Skill):
         return SUCCEEDED
 
 
-SKILLS = {c.name: c for c in (Detect, Announce, Log, Set, Check, Succeed)}
+SKILLS = {c.name: c for c in (Detect, Measure, Announce, Log, Set, Check, Succeed)}
 
 
 def write(tmp_path: Path, name: str, text: str) -> Path:
@@ -207,3 +219,22 @@ def test_queue_mission_checks_task_args(tmp_path: Path) -> None:
         (4, 26, "task 'greet' has no input 'whom'"),
         (5, 12, f"no machine for task kind 'great' (looked for {tmp_path / 'tasks' / 'great.yaml'})"),
     ]
+
+
+def test_an_output_left_unremapped_still_reaches_the_scope(tmp_path: Path) -> None:
+    path = write(tmp_path, "m.yaml", """\
+        version: 1
+        name: m
+        outcomes: [succeeded, failed]
+        initial: size
+        states:
+          size:
+            skill: measure
+            remap: {width: box_width}
+            transitions: {succeeded: verify}
+          verify:
+            skill: check
+            params: {condition: "$box_width == 0.5 and $height == 1.25"}
+        """)
+    result, _, _ = run(path)
+    assert result.succeeded
