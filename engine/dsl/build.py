@@ -30,7 +30,8 @@ from pydantic import BaseModel
 from engine.blackboard import TYPE_NAMES
 from engine.bt import Fallback, ForceOutcome, Invert, Parallel, Repeat, Retry, Sequence, Timeout
 from engine.dsl import model as m
-from engine.dsl.validate import MissionFile, child_name, decorated_name, expression_params, success_outcomes
+from engine.dsl.validate import (MissionFile, child_name, decorated_name, expression_params, reference,
+                                 success_outcomes)
 from engine.fsm import State, StateMachine
 from engine.node import Node, SkillNode
 
@@ -66,7 +67,12 @@ class Builder:
         assert isinstance(mission, m.MachineMission)
         remap = dict(remap or {})
         if args is not None:
-            inputs: dict[str, Any] = {}
+            # a `$key` argument reads the caller's key live (a port remapped to it); a literal
+            # argument is a local key written on entry
+            refs = {k: reference(v) for k, v in args.items() if k in mission.inputs and reference(v)}
+            inputs: dict[str, Any] = {k: TYPE_NAMES[mission.inputs[k].type] for k in refs}
+            remap.update(refs)
+            args = {k: v for k, v in args.items() if k not in refs}
         else:
             inputs = {k: TYPE_NAMES[d.type] for k, d in mission.inputs.items()
                       if not (d.has_default and k not in remap)}

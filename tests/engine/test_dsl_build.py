@@ -238,3 +238,30 @@ def test_an_output_left_unremapped_still_reaches_the_scope(tmp_path: Path) -> No
         """)
     result, _, _ = run(path)
     assert result.succeeded
+
+
+def test_queue_task_args_that_are_references_read_the_missions_keys(tmp_path: Path) -> None:
+    write(tmp_path, "tasks/greet.yaml", """\
+        version: 1
+        name: greet
+        inputs:
+          who: {type: str}
+        outcomes: [succeeded, failed]
+        initial: hello
+        states:
+          hello:
+            skill: log
+            params: {message: $who}
+        """)
+    path = write(tmp_path, "q.yaml", """\
+        version: 1
+        name: q
+        inputs:
+          person: {type: str, default: Ana}
+        tasks:
+          - {kind: greet, args: {who: $person}}
+          - {kind: greet, args: {who: Bo}}
+        """)
+    result, logs, _ = run(path)
+    assert result.succeeded
+    assert logs == ["Ana", "Bo"]
