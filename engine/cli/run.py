@@ -92,8 +92,17 @@ def run(args: argparse.Namespace) -> int:
         raise HomebotError(f"--period must be > 0, got {period}")
     clock = SimClock(period) if period else SimClock()  # --realtime paces ticks; skill time stays simulated
     view = _view(args)
-    backend = _backend(args)  # only now: the mission is proven sound
-    tracer = Tracer(args.trace) if args.trace else None
+    try:
+        tracer = Tracer(args.trace) if args.trace else None
+    except OSError as exc:
+        raise HomebotError(f"cannot write the trace {args.trace!r}: {exc.strerror}",
+                           hint="check that the directory exists and is writable") from None
+    try:
+        backend = _backend(args)  # only now: the mission is proven sound
+    except BaseException:
+        if tracer is not None:
+            tracer.close()
+        raise
     try:
         runner = Runner(root, backend=backend, clock=clock, tracer=tracer, blackboard=blackboard,
                         max_time=args.max_time, realtime=args.realtime,

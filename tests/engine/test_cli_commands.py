@@ -174,3 +174,10 @@ def test_run_live_view_on_a_terminal(monkeypatch: pytest.MonkeyPatch, capsys: py
     assert "homebot run" in out  # the panel's title
     assert "speak(text=skipped) -> skipped" in out
     assert "'failed'" in out and "finished" in out
+
+
+def test_run_trace_in_a_missing_directory_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["run", DEMO, "--backend", "dry", "--trace", "/nonexistent/dir/t.jsonl"]) == 1
+    err = capsys.readouterr().err
+    assert err.startswith("homebot: cannot write the trace '/nonexistent/dir/t.jsonl'")
+    no_traceback(err)
