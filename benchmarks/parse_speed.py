@@ -1,6 +1,7 @@
 """GPSR parse speed: sentences per second, parse plus task expansion, LALR beside Earley, one core.
 
-The sentences come from the tests' generator (``tests/language/sentence_gen.py``, written from
+Rates are per CPU second of this one process (``time.process_time``), so other programs on
+the machine do not lower them; wall-clock rates are printed beside. The sentences come from the tests' generator (``tests/language/sentence_gen.py``, written from
 the specification's templates), seeded, over the default apartment and the Eindhoven 2024 arena.
 The main path is the LALR(1) parser with the phrase lexer and the clause builder applied during
 the parse, then task expansion into ``engine.tasks.Task`` entries. The baseline is the same
@@ -47,6 +48,15 @@ def _evaluate(tree, builder):
     return tree
 
 
+def _rate(n: int, fn) -> tuple[float, float]:
+    """(sentences per CPU second of this process, per wall second): CPU time is what one core
+    gives when other programs share the machine; wall time is shown beside it."""
+    gc.collect()
+    c0, w0 = time.process_time(), time.perf_counter()
+    fn()
+    return n / (time.process_time() - c0), n / (time.perf_counter() - w0)
+
+
 def bench_arena(name: str, n: int, n_earley: int, seed: int) -> dict:
     path, world = ARENAS[name]
     arena = load_arena(path, world=world)
@@ -57,42 +67,46 @@ def bench_arena(name: str, n: int, n_earley: int, seed: int) -> dict:
     sentences = [gen.sample().sentence for _ in range(n)]
     n_words = sum(len(s.split()) for s in sentences) / n
 
-    gc.collect()
-    t0 = time.perf_counter()
-    for s in sentences:
-        to_tasks(expand(built.parse(s), arena), origin=s)
-    lalr_full = n / (time.perf_counter() - t0)
+    def lalr_full() -> None:
+        for s in sentences:
+            to_tasks(expand(built.parse(s), arena), origin=s)
 
-    t0 = time.perf_counter()
-    for s in sentences:
-        built.parse(s)
-    lalr_parse = n / (time.perf_counter() - t0)
+    def lalr_parse() -> None:
+        for s in sentences:
+            built.parse(s)
 
     fe = FrontEnd(arena)
-    t0 = time.perf_counter()
-    for s in sentences:
-        fe.understand(s)
-    front = n / (time.perf_counter() - t0)
+
+    def front() -> None:
+        for s in sentences:
+            fe.understand(s)
+
+    full_cpu, full_wall = _rate(n, lalr_full)
+    parse_cpu, _ = _rate(n, lalr_parse)
+    front_cpu, _ = _rate(n, front)
 
     t0 = time.perf_counter()
     earley, builder = earley_parser("gpsr", arena)
     earley_build_s = time.perf_counter() - t0
     sample = sentences[:n_earley]
     normalised = [" ".join(w for w, _ in words(s) if w != ",") for s in sample]
-    t0 = time.perf_counter()
     same = 0
-    for s, text in zip(sample, normalised):
-        clauses = _evaluate(earley.parse(text), builder)
-        to_tasks(expand(clauses, arena), origin=s)
-        same += clauses == built.parse(s)
-    earley_full = len(sample) / (time.perf_counter() - t0)
+
+    def earley_full() -> None:
+        nonlocal same
+        for s, text in zip(sample, normalised):
+            clauses = _evaluate(earley.parse(text), builder)
+            to_tasks(expand(clauses, arena), origin=s)
+            same += clauses == built.parse(s)
+
+    earley_cpu, earley_wall = _rate(len(sample), earley_full)
     return {"arena": name, "sentences": n, "mean_words": round(n_words, 1),
             "lalr_build_s": round(build_s, 3), "earley_build_s": round(earley_build_s, 3),
-            "lalr_parse_expand_tasks_per_s": round(lalr_full), "lalr_parse_only_per_s": round(lalr_parse),
-            "front_end_understand_per_s": round(front),
-            "earley_parse_expand_tasks_per_s": round(earley_full, 1),
+            "lalr_parse_expand_tasks_per_s": round(full_cpu), "lalr_wall_per_s": round(full_wall),
+            "lalr_parse_only_per_s": round(parse_cpu), "front_end_understand_per_s": round(front_cpu),
+            "earley_parse_expand_tasks_per_s": round(earley_cpu, 1), "earley_wall_per_s": round(earley_wall, 1),
             "earley_sentences": len(sample), "earley_same_clauses": same,
-            "speedup": round(lalr_full / earley_full, 1)}
+            "speedup": round(full_cpu / earley_cpu, 1)}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -108,10 +122,11 @@ def main(argv: list[str] | None = None) -> int:
             print(json.dumps(row))
             continue
         print(f"{name}: {row['sentences']} sentences, {row['mean_words']} words on average")
-        print(f"  LALR   parse+expand+Task  {row['lalr_parse_expand_tasks_per_s']:>8} sentences/s"
+        print(f"  LALR   parse+expand+Task  {row['lalr_parse_expand_tasks_per_s']:>8} sentences/CPU-s"
+              f" ({row['lalr_wall_per_s']} per wall s)"
               f"   (parse only {row['lalr_parse_only_per_s']}, front end with error paths {row['front_end_understand_per_s']};"
               f" build {row['lalr_build_s']} s)")
-        print(f"  Earley parse+expand+Task  {row['earley_parse_expand_tasks_per_s']:>8} sentences/s"
+        print(f"  Earley parse+expand+Task  {row['earley_parse_expand_tasks_per_s']:>8} sentences/CPU-s"
               f"   ({row['earley_sentences']} sentences, {row['earley_same_clauses']} with identical clauses;"
               f" build {row['earley_build_s']} s)")
         print(f"  LALR / Earley: {row['speedup']}x")

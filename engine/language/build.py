@@ -20,7 +20,7 @@ from dataclasses import dataclass
 from importlib import resources
 from typing import Any
 
-from lark import Lark, Token, Tree
+from lark import Lark, Token, Transformer, Tree
 from lark.exceptions import UnexpectedInput
 from lark.lexer import Lexer
 from lark.parsers.lalr_analysis import Shift
@@ -152,7 +152,7 @@ def _make_lexer(holder: dict[str, Any]) -> type[Lexer]:
                     raise NoPhrase(i, {t for t in accepts if t.isupper()}, known, parser_state)
                 t, key, length = found
                 start = ws[i][1]
-                yield Token(t, key, start_pos=start, line=1, column=start + 1)
+                yield Token(t, key, start, 1, start + 1)
                 i += length
 
     return PhraseLexer
@@ -165,8 +165,13 @@ def _make_transformer(lexicon: Lexicon, kind_table: dict[str, kinds.Renames], cl
     alias_kind = {kinds.snake(k): k for k in kind_table}
     silent = {c for c in classes if c.startswith(("v_", "pron_")) or c == "polite"}  # structure, not meaning
 
-    class ClauseBuilder:
-        """The meaning of a parse: a list of clauses ``{"kind", "args"}``, built while parsing."""
+    class ClauseBuilder(Transformer):
+        """The meaning of a parse: a list of clauses ``{"kind", "args"}``, built while parsing.
+
+        Lark calls ``__default__`` for every rule (the LALR parser applies the transformer as it
+        reduces, so no tree is built): a word-class rule gives a :class:`Slot` with the arena's
+        spelling, an alias gives the clause of that kind followed by its chained follow-ups.
+        """
 
         def __default__(self, data: str, children: list, meta: Any) -> Any:
             if data[0] == "_":  # inlined helper rule: Lark splices its children into the parent

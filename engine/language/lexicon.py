@@ -149,10 +149,12 @@ def words(sentence: str) -> list[tuple[str, int]]:
     Final punctuation is dropped, commas (and ``;:.`` inside the sentence) become ``","``,
     "what's" becomes "what is" and "team's" "teams" (the generator writes no apostrophes).
     """
-    text = _FINAL.sub("", sentence)
+    text = _FINAL.sub("", sentence).lower()
+    if "'" not in text and "\u2019" not in text:  # the generator's own sentences: the fast path
+        return [(m.group(), m.start()) if m.group() not in ",;:." else (",", m.start()) for m in _WORD.finditer(text)]
     out: list[tuple[str, int]] = []
-    for m in _WORD.finditer(text):
-        w = m.group().lower().replace("\u2019", "'")
+    for m in _WORD.finditer(text.replace("\u2019", "'")):
+        w = m.group()
         start = m.start()
         if w in ",;:.":
             out.append((",", start))
