@@ -94,7 +94,7 @@ class StateMachine(Node):
 
     __slots__ = (
         "states", "initial", "inputs", "outputs", "remap", "types", "defaults", "on_entry", "on_exit",
-        "max_steps", "_slots", "_cur", "scope", "_init_slot", "_pending_entry",
+        "max_steps", "_slots", "_cur", "scope", "_init_slot", "_in_state",
     )
     kind = "machine"
 
@@ -163,7 +163,7 @@ class StateMachine(Node):
         self._slots = slots
         self._init_slot = slots[initial]
         self._cur: _Slot | None = None
-        self._pending_entry = False
+        self._in_state = False  # the current state was entered (its on_entry ran), not yet left
         self.inputs = dict(inputs or {})
         self.outputs = dict(outputs or {})
         self.remap = dict(remap or {})
@@ -227,6 +227,7 @@ class StateMachine(Node):
         if self.on_entry:
             self._act(self.on_entry)
         self._cur = self._init_slot
+        self._in_state = True
         if self._cur.on_entry:
             self._act(self._cur.on_entry)
 
@@ -237,6 +238,7 @@ class StateMachine(Node):
             s = cur.tick()  # type: ignore[union-attr]
             if s == RUNNING:
                 return RUNNING
+            self._in_state = False
             if cur.on_exit:  # type: ignore[union-attr]
                 self._act(cur.on_exit)  # type: ignore[union-attr]
             target = cur.table.get(s)  # type: ignore[union-attr]
@@ -245,6 +247,7 @@ class StateMachine(Node):
             if target.__class__ is str:
                 return target
             self._cur = cur = target
+            self._in_state = True
             if cur.on_entry:
                 self._act(cur.on_entry)
             steps -= 1
@@ -258,9 +261,10 @@ class StateMachine(Node):
     def _halt(self) -> None:
         cur = self._cur
         if cur is not None:
-            was_running = cur.node.status == RUNNING
             cur.node.halt()
-            if was_running and cur.on_exit:
-                self._act(cur.on_exit)
+            if self._in_state:  # entered - even if its node has not been ticked yet - so leave it
+                self._in_state = False
+                if cur.on_exit:
+                    self._act(cur.on_exit)
         if self.on_exit:
             self._act(self.on_exit)

@@ -145,3 +145,20 @@ def test_initial_state_is_honoured():
     m = StateMachine("m", [State(probe("a", [S], j)), State(probe("b", [S], j))], initial="b")
     assert runner_for(m).step() == S
     assert [n for n, e in j if e == "initialise"] == ["b"]
+
+
+def test_a_state_entered_but_not_yet_ticked_still_runs_its_exit_actions_when_halted(tmp_path):
+    j = []
+    # max_steps=1: after 'a' finishes, 'b' is entered (on_entry runs) and ticked only next tick
+    m = StateMachine(
+        "m",
+        [State(probe("a", [S], j), {S: "b"}), State(probe("b", [R], j), on_entry=[log("in_b")], on_exit=[log("out_b")])],
+        max_steps=1,
+    )
+    run = runner_for(m, tracer=Tracer(tmp_path / "t.jsonl"))
+    assert run.step() == R and m.current == "b"
+    m.halt()
+    run.tracer.close()
+    msgs = [e["message"] for e in read_trace(tmp_path / "t.jsonl") if e["event"] == "log"]
+    assert msgs == ["in_b", "out_b"]
+    assert ("b", "initialise") not in j
