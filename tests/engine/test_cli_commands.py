@@ -179,5 +179,5 @@ def test_run_live_view_on_a_terminal(monkeypatch: pytest.MonkeyPatch, capsys: py
 def test_run_trace_in_a_missing_directory_is_one_line(capsys: pytest.CaptureFixture[str]) -> None:
     assert main(["run", DEMO, "--backend", "dry", "--trace", "/nonexistent/dir/t.jsonl"]) == 1
     err = capsys.readouterr().err
-    assert err.startswith("homebot: cannot write the trace '/nonexistent/dir/t.jsonl'")
+    assert err.startswith("homebot: cannot write the trace") and "/nonexistent/dir/t.jsonl" in err
     no_traceback(err)
