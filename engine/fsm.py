@@ -15,8 +15,10 @@ were taken this tick (default: the number of states, so a loop of instant states
 runner instead of spinning forever; it resumes on the next tick).
 
 Actions (``on_entry``/``on_exit`` of the machine and of each state) are nodes that must finish in
-a single tick: ``set``, ``log``, ``say`` skills. One that returns RUNNING is halted and reported
-as an error. A state's ``on_exit`` also runs when the machine is halted while in that state.
+a single tick: ``set``, ``log``, ``say`` skills. Their outcomes are not used (an action cannot
+change where the machine goes; make it a state if it should). One that returns RUNNING is halted
+and reported as an error. A state's ``on_exit`` also runs when the machine is halted while in
+that state.
 
 Blackboard. The machine owns a scope (:mod:`engine.blackboard`): ``inputs`` and ``outputs`` are
 its ports, remapped to parent keys by ``remap`` (child key -> parent key; identity if absent);
