@@ -17,7 +17,7 @@ import math
 from functools import cached_property
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Iterable, Mapping
+from typing import TYPE_CHECKING, Any, Iterable, Mapping
 
 import numpy as np
 import yaml
@@ -25,7 +25,10 @@ from pydantic import ValidationError
 
 from engine.errors import SourceErrors, SourceProblem
 from robots import schema
-from robots.hal import CameraIntrinsics, PARTS
+from robots.hal import PARTS, CameraIntrinsics
+
+if TYPE_CHECKING:
+    from robots.kinematics import ArmKinematics
 
 
 # ---------------------------------------------------------------------------------------------
@@ -564,7 +567,7 @@ class RobotDescription:
         return link, T
 
     @cached_property
-    def kinematics(self):  # -> robots.kinematics.ArmKinematics
+    def kinematics(self) -> "ArmKinematics":
         """The arm chain's FK and analytic IK, q = (base yaw, arm joints...) in URDF joint values."""
         from robots.kinematics import build_kinematics
 
