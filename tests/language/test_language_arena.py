@@ -28,8 +28,9 @@ def test_world_file_keys_beside_the_arena_are_ignored():
 
 
 def test_default_world_read_as_pure_arena_reports_its_geometry_keys():
-    from conftest import APARTMENT
+    from pathlib import Path
 
+    APARTMENT = Path(__file__).resolve().parents[2] / "sim" / "worlds" / "apartment.yaml"
     text = APARTMENT.read_text()
     extra = [k for k in __import__("yaml").safe_load(text) if k not in ("rooms", "locations", "names", "objects", "categories")]
     if not extra:
@@ -109,3 +110,18 @@ def test_names_the_generator_corrupts_are_warned_about():
         "a.yaml:2:9: warning: 'Martin' contains \"art\", which the official command generator's "
         "article fill-in corrupts in generated sentences")
     assert parse_arena("rooms: [kitchen]\n", "b.yaml").warnings == ()
+
+
+def test_the_language_imports_no_robot_simulator_or_numpy():
+    """engine.language is inside engine: it finds the default world only through the registry."""
+    import subprocess
+    import sys
+
+    code = ("import sys\nfrom engine.language import front_end\nfe = front_end()\n"
+            "fe.understand('go to the kitchen then find a cup and take it and bring it to me')\n"
+            "fe.understand('could you grab a cola and bring it to me')\n"
+            "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('numpy', 'scipy', 'pybullet', 'cv2', 'skills', 'robots'))\n"
+            "print(bad)\n")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stderr
+    assert out.stdout.strip() == "[]"
