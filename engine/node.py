@@ -215,6 +215,25 @@ REF = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
 """A blackboard reference: a parameter string that is exactly ``$key``."""
 
 
+_MARK = {RUNNING: "*", HALTED: "x", None: " "}
+
+
+def ascii_tree(root: Node) -> str:
+    """The tree as indented lines with each node's kind and status, for the REPL and debugging:
+    ``*`` running, ``x`` halted, ``-`` finished (with its outcome), blank not ticked yet."""
+    lines: list[str] = []
+
+    def walk(node: Node, depth: int) -> None:
+        mark = _MARK.get(node.status, "-")
+        status = "" if node.status is None else f"  [{node.status}]"
+        lines.append(f"{mark} {'  ' * depth}{node.name} ({node.kind}){status}")
+        for c in node.children:
+            walk(c, depth + 1)
+
+    walk(root, 0)
+    return "\n".join(lines)
+
+
 def _find_refs(value: Any) -> bool:
     if isinstance(value, str):
         return REF.fullmatch(value) is not None

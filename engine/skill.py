@@ -44,7 +44,10 @@ HALTED = "halted"
 """Passed to ``terminate()`` when the skill was interrupted before it finished."""
 
 SUCCEEDED = "succeeded"
+"""The conventional success outcome; composites count it as success unless told otherwise."""
+
 FAILED = "failed"
+"""The conventional failure outcome; skills add more specific ones (``no_valid_path``)."""
 
 
 class NoParams(BaseModel):

@@ -215,3 +215,19 @@ def test_parallel_success_on_selected_fails_when_a_selected_child_fails():
     assert [run.step() for _ in range(2)] == [R, F]
     with pytest.raises(HomebotError, match="names \\['arm'\\] children"):
         Parallel("p", [probe("a", [S], j)], success=["arm"])
+
+
+def test_ascii_tree_shows_kinds_and_statuses():
+    from engine.node import ascii_tree
+
+    j = []
+    tree = Sequence("root", [probe("a", [S], j), Fallback("fb", [probe("b", [R], j)]), probe("c", [S], j)])
+    run = runner_for(tree)
+    run.step()
+    assert ascii_tree(tree) == "\n".join([
+        "* root (sequence)  [running]",
+        "-   a (skill)  [succeeded]",
+        "*   fb (fallback)  [running]",
+        "*     b (skill)  [running]",
+        "    c (skill)",
+    ])
