@@ -17,11 +17,12 @@ The runtime API (what the mission loader builds from YAML; everything is a :clas
     wait = SkillNode("wait", {"seconds": 2.0}, name="pause")
     look = Timeout("look", SkillNode("check", {"condition": "$seen == true"}), seconds=30)
     fetch = StateMachine("fetch", [
+        State(SkillNode("set", {"key": "seen", "value": True}, name="spot"), {"succeeded": "pause"}),
         State(wait, {"succeeded": "look"}),
         State(look, {"succeeded": "succeeded", "failed": "failed", "timeout": "failed"}),
     ], outputs={"seen": bool})
     result = Runner(fetch, backend=backend, tracer=Tracer("run.jsonl")).run()
-    result.outcome, result.succeeded
+    result.outcome, result.succeeded       # ('succeeded', True) after 41 ticks = 2.0 s simulated
 
 Composition rules: any node can be a state or a child; a machine maps each state's outcomes to
 states or its own outcomes; ``Parallel`` of machines gives the per-body-part machines;
