@@ -22,7 +22,7 @@ The runtime API (what the mission loader builds from YAML; everything is a :clas
         State(look, {"succeeded": "succeeded", "failed": "failed", "timeout": "failed"}),
     ], outputs={"seen": bool})
     result = Runner(fetch, backend=backend, tracer=Tracer("run.jsonl")).run()
-    result.outcome, result.succeeded       # ('succeeded', True) after 41 ticks = 2.0 s simulated
+    result.outcome, result.succeeded       # ("succeeded", True): finished on tick 40, at t = 2.0 s
 
 Composition rules: any node can be a state or a child; a machine maps each state's outcomes to
 states or its own outcomes; ``Parallel`` of machines gives the per-body-part machines;
