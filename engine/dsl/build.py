@@ -60,28 +60,26 @@ class Builder:
 
         Args:
             remap: from the including state (port -> outer key).
-            args: a task's arguments; then every input is a local key set to its argument (or
-                its default) on each entry, instead of a port.
+            args: values for inputs (a task's ``args``, an include's ``with``): a literal makes the
+                input a local key written on each entry, a ``$key`` a port remapped to ``key``.
         """
         mission = mf.mission
         assert isinstance(mission, m.MachineMission)
-        remap = dict(remap or {})
-        if args is not None:
-            # a `$key` argument reads the caller's key live (a port remapped to it); a literal
-            # argument is a local key written on entry
-            refs = {k: reference(v) for k, v in args.items() if k in mission.inputs and reference(v)}
-            inputs: dict[str, Any] = {k: TYPE_NAMES[mission.inputs[k].type] for k in refs}
-            remap.update(refs)
-            args = {k: v for k, v in args.items() if k not in refs}
-        else:
-            inputs = {k: TYPE_NAMES[d.type] for k, d in mission.inputs.items()
-                      if not (d.has_default and k not in remap)}
+        given = dict(args or {})
+        # a `$key` value reads the caller's key live (a port remapped to it) ...
+        remap = {**(remap or {}), **{k: reference(v) for k, v in given.items()
+                                     if reference(v) and k in mission.inputs}}
+        literal = {k: v for k, v in given.items() if not reference(v)}
+        # ... an input is a port when remapped; else a local key holding its given value or its
+        # default; else (no value, no default) a port of the same name in the caller's scope
+        inputs: dict[str, Any] = {k: TYPE_NAMES[d.type] for k, d in mission.inputs.items()
+                                  if k in remap or (k not in literal and not d.has_default)}
         local_inputs = {k: d for k, d in mission.inputs.items() if k not in inputs}
         outputs = _types(mission.outputs)
         types = {**_types(mission.blackboard), **_types(local_inputs)}
         defaults = {k: d.default for k, d in {**local_inputs, **mission.blackboard}.items() if d.has_default}
         defaults.update({k: d.default for k, d in mission.outputs.items() if d.has_default})
-        defaults.update(args or {})
+        defaults.update(literal)
         return self._machine(mf, mission, (), name, inputs=inputs, outputs=outputs, remap=remap, types=types,
                              defaults=defaults)
 
@@ -122,7 +120,7 @@ class Builder:
                                  types=_types(inner.blackboard),
                                  defaults={k: d.default for k, d in inner.blackboard.items() if d.has_default})
         if isinstance(state, m.IncludeState):
-            return self.machine_of_file(mf.includes[path], name, state.remap)
+            return self.machine_of_file(mf.includes[path], name, state.remap, args=state.with_)
         kind = m.kind_of(state)
         if kind in m.COMPOSITES:
             kids = [self.node(mf, c, path + (kind, i), child_name(c, i)) for i, c in m.children(state)]

@@ -121,6 +121,8 @@ class IncludeState(_StateBase):
     include: str = Field(description="path of the machine file, relative to this file")
     remap: dict[Key, Key] = Field(default_factory=dict,
                                   description="the included file's input/output -> a key of this scope")
+    with_: dict[Key, Any] = Field(default_factory=dict, alias="with",
+                                  description="values for the included file's inputs (`$key` reads this scope)")
 
 
 class SequenceState(_StateBase):

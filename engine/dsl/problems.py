@@ -49,7 +49,7 @@ def model_at(loc: tuple[Any, ...], root: Any = m.Mission) -> type[BaseModel] | N
         nxt: list[Any] = []
         for tp in current:
             if isinstance(tp, type) and issubclass(tp, BaseModel):
-                field = tp.model_fields.get(step) if isinstance(step, str) else None
+                field = _field_named(tp, step) if isinstance(step, str) else None
                 if field is not None:
                     nxt.extend(_unwrap(field.annotation))
             else:
@@ -62,6 +62,19 @@ def model_at(loc: tuple[Any, ...], root: Any = m.Mission) -> type[BaseModel] | N
         current = nxt
     models = [tp for tp in current if isinstance(tp, type) and issubclass(tp, BaseModel)]
     return models[0] if len(models) == 1 else None
+
+
+def _field_named(model: type[BaseModel], key: str) -> Any:
+    """The field a document key names (its alias, e.g. ``with``, or its name)."""
+    for name, field in model.model_fields.items():
+        if (field.alias or name) == key:
+            return field
+    return None
+
+
+def field_keys(model: type[BaseModel]) -> list[str]:
+    """The keys a document may use for a model's fields (aliases where given)."""
+    return sorted(field.alias or name for name, field in model.model_fields.items())
 
 
 def strip_tags(loc: tuple[Any, ...]) -> Path_:
@@ -98,7 +111,7 @@ def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root:
         if kind == "extra_forbidden":
             key = str(path[-1])
             owner = model_at(loc[:-1], root)
-            known = sorted(owner.model_fields) if owner else []
+            known = field_keys(owner) if owner else []
             if key in m.KIND_KEYS and owner in m._MODELS.values():
                 first = next(k for k in m.KIND_KEYS if k in owner.model_fields)
                 out.append(doc.problem(path, f"a state has one kind, but this one has both {first!r} and {key!r}",

@@ -454,8 +454,27 @@ class _FileChecker:
             if port not in ports:
                 self.problem(path + ("remap", port), f"{state.include!r} has no input or output {port!r}",
                              _near(port, ports, "inputs and outputs"), key=True, reference="unknown-port")
+        given = state.with_
+        for port, value in given.items():
+            wpath = path + ("with", port)
+            if port not in inner.inputs:
+                self.problem(wpath, f"{state.include!r} has no input {port!r}", _near(port, inner.inputs, "inputs"),
+                             key=True, reference="unknown-port")
+                continue
+            if port in state.remap:
+                self.problem(wpath, f"input {port!r} is given both in `with` and in `remap`",
+                             "give it a value, or remap it to a key, not both", key=True, reference="ambiguous-input")
+                continue
+            key = reference(value)
+            decl = inner.inputs[port]
+            if key is not None:
+                if KEY.match(key):
+                    self.reads.append(_Access(key, decl.type, wpath, f"input {port!r} of {state.include!r}"))
+            elif not matches(value, decl.type):
+                self.problem(wpath, f"input {port!r} of {state.include!r} is {decl.type}, but {value!r} is "
+                             f"{value_name(value)}", reference="bad-arg")
         for port, decl in inner.inputs.items():
-            if decl.has_default and port not in state.remap:
+            if port in given or (decl.has_default and port not in state.remap):
                 continue
             self.reads.append(_Access(state.remap.get(port, port), decl.type,
                                       path + (("remap", port) if port in state.remap else ("include",)),

@@ -265,3 +265,79 @@ def test_queue_task_args_that_are_references_read_the_missions_keys(tmp_path: Pa
     result, logs, _ = run(path)
     assert result.succeeded
     assert logs == ["Ana", "Bo"]
+
+
+def test_include_with_gives_input_values(tmp_path: Path) -> None:
+    write(tmp_path, "parts/visit.yaml", """\
+        version: 1
+        name: visit
+        inputs:
+          target: {type: str}
+          speed: {type: float, default: 0.3}
+        outputs:
+          report: {type: str}
+        outcomes: [succeeded, failed]
+        initial: go
+        states:
+          go:
+            skill: set
+            params: {key: report, value: $target}
+            transitions: {succeeded: tell}
+          tell:
+            skill: log
+            params: {message: $report}
+        """)
+    path = write(tmp_path, "m.yaml", """\
+        version: 1
+        name: m
+        blackboard:
+          there: {type: str, default: bedroom}
+          r1: {type: str, default: ""}
+          r2: {type: str, default: ""}
+        outcomes: [succeeded, failed]
+        initial: first
+        states:
+          first:
+            include: parts/visit.yaml
+            with: {target: kitchen, speed: 1}
+            remap: {report: r1}
+            transitions: {succeeded: second}
+          second:
+            include: parts/visit.yaml
+            with: {target: $there}
+            remap: {report: r2}
+            transitions: {succeeded: verify}
+          verify:
+            skill: check
+            params: {condition: "$r1 == 'kitchen' and $r2 == 'bedroom'"}
+        """)
+    result, logs, _ = run(path)
+    assert result.succeeded and logs == ["kitchen", "bedroom"]
+
+
+def test_include_with_is_checked(tmp_path: Path) -> None:
+    write(tmp_path, "sub.yaml", """\
+        version: 1
+        name: sub
+        inputs:
+          n: {type: int}
+        outcomes: [succeeded, failed]
+        initial: s
+        states:
+          s: {skill: check, params: {condition: "$n > 1"}}
+        """)
+    path = write(tmp_path, "m.yaml", """\
+        version: 1
+        name: m
+        outcomes: [succeeded, failed]
+        initial: a
+        states:
+          a:
+            include: sub.yaml
+            with: {n: many, m: 2}
+        """)
+    with pytest.raises(SourceErrors) as info:
+        load(path, SKILLS)
+    got = [(p.line, p.column, p.message) for p in info.value.problems]
+    assert got == [(8, 15, "input 'n' of 'sub.yaml' is int, but 'many' is str"),
+                   (8, 21, "'sub.yaml' has no input 'm'")]
