@@ -12,8 +12,9 @@ controllers advance, finish or fail their handles there. Limits come from the de
   (HSR torso at half the lift, finger joints) are commanded from their leaders here;
 * gripper: position control of the finger joints with the effort limited; a **contact-gated hold**
   (a fixed constraint palm-object) engages only while both finger pads touch the same object and
-  the hand is closing or closed on it (a finger = its pad and the links up to the palm), and is
-  released as soon as either finger loses contact or the hand opens. Friction alone slips for heavier objects at PyBullet's soft contacts; the hold is
+  the hand is closing or closed on it (a finger = its pad and the links up to the palm) and the
+  object's centre lies between the pads; it is released as soon as either finger loses contact or
+  the hand opens. Friction alone slips for heavier objects at PyBullet's soft contacts; the hold is
   what a real hand's compliance gives;
 * suction: holds an object only while suction is on and the nozzle touches it (a constraint made
   at contact, dropped when suction is turned off).
@@ -275,7 +276,7 @@ class SimArm:
         self.r = robot
         self.ctl = JointGroupController(robot, "arm")
         self._names = list(robot.description.arm_joint_names)
-        self._ee = robot.link_index(robot.description.ee_link)
+        self._ee = robot.description.ee_link
         self._base_handle: ActionHandle | None = None
 
     @property
@@ -309,7 +310,7 @@ class SimArm:
         return self._named("go")
 
     def get_end_effector_pose(self, ref_frame_id: str = "base_footprint") -> np.ndarray:
-        T = self.r.link_pose(self._ee)
+        T = self.r.frame_pose(self._ee)
         if ref_frame_id == "map":
             return T
         return np.linalg.inv(self.r.base.pose.matrix()) @ T
@@ -375,10 +376,11 @@ class SimGripper:
     def __init__(self, robot: "SimRobot") -> None:
         self.r = robot
         self.model = robot.description.gripper
-        self.palm = robot.link_index(robot.description.ee_link)
+        self.palm = robot.real_link(robot.description.ee_link)  # the link the palm frame rides on
         # each finger: its pad link and the links between it and the palm (an HSR finger closes
         # on a can with its proximal link as often as with its distal pad)
-        self.fingers = [self._chain(robot.link_index(n)) for n in self.model.pad_links]
+        self.pads = [robot.link_index(n) for n in self.model.pad_links]
+        self.fingers = [self._chain(p) for p in self.pads]
         self.motor = self.model.motor_joint
         self.handle: ActionHandle | None = None
         self.effort: float | None = None
@@ -442,9 +444,21 @@ class SimGripper:
         return {c[2] for c in self.r.pc.getContactPoints(bodyA=self.r.body) if c[3] in links and c[2] != self.r.body}
 
     def _squeezed(self) -> int | None:
+        """The object both fingers touch *and* that lies between the finger pads (a card under
+        the tips, touched by both, is not in the hand)."""
         common = self._touching(self.fingers[0]) & self._touching(self.fingers[1])
         common &= set(self.r.movable_bodies())
-        return min(common) if common else None
+        if not common:
+            return None
+        pl = np.array(self.r.pc.getLinkState(self.r.body, self.pads[0])[0])
+        pr = np.array(self.r.pc.getLinkState(self.r.body, self.pads[1])[0])
+        axis = pr - pl
+        for bid in sorted(common):
+            c = np.array(self.r.pc.getBasePositionAndOrientation(bid)[0])
+            t = float((c - pl) @ axis / max(axis @ axis, 1e-9))
+            if 0.1 < t < 0.9:
+                return bid
+        return None
 
     def _release(self) -> None:
         if self.hold is not None:
@@ -483,8 +497,8 @@ class SimSuction:
 
     def __init__(self, robot: "SimRobot", spec) -> None:  # type: ignore[no-untyped-def]
         self.r = robot
-        self.link = robot.link_index(spec.link)
-        self.frame = robot.link_index(spec.frame) if spec.frame in robot.link_ids else self.link
+        self.link = robot.real_link(spec.link)
+        self.frame = spec.frame
         self.on = False
         self.hold: tuple[int, int] | None = None
 
@@ -506,7 +520,7 @@ class SimSuction:
     def control(self, t: float) -> None:
         if not self.on or self.hold is not None:
             return
-        nozzle = self.r.link_pose(self.frame)[:3, 3]
+        nozzle = self.r.frame_pose(self.frame)[:3, 3]
         best = None
         for bid in self.r.movable_bodies():
             # touching: within 3 mm of the nozzle's finger, near the nozzle (4 cm around its frame:
@@ -517,7 +531,7 @@ class SimSuction:
                 if d < 0.04 and (best is None or d < best[0]):
                     best = (d, bid)
         if best is not None:
-            self.hold = (best[1], self.r.attach(self.frame, best[1]))
+            self.hold = (best[1], self.r.attach(self.link, best[1]))
 
 
 class SimHead:
@@ -598,8 +612,10 @@ class SimRobot(RobotBase):
         self.pc, self.description, self.clock, self.renderer = pc, description, clock, renderer
         self.name = description.name
         self.missing_reasons = {p: description.missing_reason(p) for p in ("suction", "head", "head_camera")}
+        # Fixed frames (sensor mounts, palm, finger tips) are merged into their moving parent: half
+        # the links, twice the physics speed. Their poses come from the description's transforms.
         self.body = pc.loadURDF(str(description.urdf()), (0, 0, 0), useFixedBase=True,
-                                flags=pb.URDF_USE_INERTIA_FROM_FILE)
+                                flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_MERGE_FIXED_LINKS)
         self.joint_ids: dict[str, int] = {}
         self.link_ids: dict[str, int] = {}
         for j in range(pc.getNumJoints(self.body)):
@@ -645,7 +661,21 @@ class SimRobot(RobotBase):
         return self.joint_ids[name]
 
     def link_index(self, name: str) -> int:
+        """PyBullet index of a moving link (a merged fixed frame raises KeyError: use frame_pose)."""
         return self.link_ids[name]
+
+    def real_link(self, name: str) -> int:
+        """Index of the link that carries frame ``name`` (itself, or the moving ancestor it is fixed to)."""
+        if name in self.link_ids:
+            return self.link_ids[name]
+        return self.link_ids[self.description.fixed_transform(name)[0]]
+
+    def frame_pose(self, name: str) -> np.ndarray:
+        """The 4x4 pose in ``map`` of any URDF frame, merged or not."""
+        if name in self.link_ids:
+            return self.link_pose(self.link_ids[name])
+        parent, T = self.description.fixed_transform(name)
+        return self.link_pose(self.link_ids[parent]) @ T
 
     def link_index_of_joint(self, joint: str) -> int:
         return self.joint_ids[joint]
@@ -666,9 +696,11 @@ class SimRobot(RobotBase):
 
     def attach(self, link: int, body: int) -> int:
         """A fixed constraint holding ``body`` where it is relative to robot ``link``."""
+        # constraint frames are relative to the link's centre of mass (getLinkState [0], [1]),
+        # not to its URDF frame, and to the child's base centre of mass
         ls = self.pc.getLinkState(self.body, link, computeForwardKinematics=True)
         bp, bo = self.pc.getBasePositionAndOrientation(body)
-        inv_p, inv_o = self.pc.invertTransform(ls[4], ls[5])
+        inv_p, inv_o = self.pc.invertTransform(ls[0], ls[1])
         rel_p, rel_o = self.pc.multiplyTransforms(inv_p, inv_o, bp, bo)
         cid = self.pc.createConstraint(self.body, link, body, -1, pb.JOINT_FIXED, (0, 0, 0), rel_p, (0, 0, 0), rel_o)
         self.pc.changeConstraint(cid, maxForce=60.0)

@@ -75,7 +75,6 @@ class SimCamera:
         self._robot = robot
         self._name = name
         self._mount = mount
-        self._link = robot.link_index(mount.link)
         self._K = mount.intrinsics
 
     @property
@@ -91,7 +90,7 @@ class SimCamera:
         return self._K
 
     def pose(self) -> np.ndarray:
-        return self._robot.link_pose(self._link)
+        return self._robot.frame_pose(self._mount.link)
 
     def capture(self) -> RGBDImage:
         T = self.pose()
@@ -111,7 +110,6 @@ class SimLidar:
     def __init__(self, robot: "SimRobot", mount) -> None:  # type: ignore[no-untyped-def]
         self._robot = robot
         self._mount = mount
-        self._link = robot.link_index(mount.link)
         a = np.asarray(mount.angles, dtype=float)
         self._dirs = np.column_stack([np.cos(a), np.sin(a), np.zeros_like(a)])
         self._reach = min(float(mount.range_max), 30.0)  # nothing in a home is further
@@ -121,7 +119,7 @@ class SimLidar:
         return self._mount.link
 
     def scan(self) -> LaserScan:
-        T = self._robot.link_pose(self._link)
+        T = self._robot.frame_pose(self._mount.link)
         R, p = T[:3, :3], T[:3, 3]
         d = self._dirs @ R.T
         starts = p + d * self._mount.range_min

@@ -58,4 +58,4 @@ def yaw_error(a: float, b: float) -> float:
 
 
 def link_pos(robot, name: str) -> np.ndarray:  # type: ignore[no-untyped-def]
-    return robot.link_pose(robot.link_index(name))[:3, 3]
+    return robot.frame_pose(name)[:3, 3]

@@ -14,12 +14,17 @@ from conftest import link_pos, run, settle
 def _grasp_can(b):  # type: ignore[no-untyped-def]
     """Drive to the work table, open, put the finger-tip midpoint on the can, squeeze."""
     r = b.robot
-    assert run(b, r.base.go_abs(1.6, 2.0, math.pi)).succeeded
+    # stand back far enough that the HSR's open hand clears the table's edge (x = 1.3) at neutral;
+    # the MSR-1's neutral hand is above the table, and its arm is shorter
+    standoff = 1.75 if r.name == "hsr" else 1.6
+    assert run(b, r.base.go_abs(standoff, 2.0, math.pi)).succeeded
     assert run(b, r.arm.move_to_neutral()).succeeded
     assert run(b, r.gripper.command(1.2)).succeeded
     T = r.arm.get_end_effector_pose("map")
     mid = sum(link_pos(r, n) for n in r.description.gripper.tip_links) / 2
-    can = b.oracle.object_pose("cola")[:3, 3]
+    # 3.5 cm above the can's middle: the MSR-1's wrist-camera housing, under its tool axis,
+    # then clears the table top
+    can = b.oracle.object_pose("cola")[:3, 3] + (0.0, 0.0, 0.035)
     approach = T[:3, 2]
     goal = T.copy()
     goal[:3, 3] = can - (mid - T[:3, 3])
@@ -56,7 +61,7 @@ def test_closing_on_nothing_reports_empty(make_backend) -> None:
 
 
 def _nozzle(r) -> np.ndarray:  # type: ignore[no-untyped-def]
-    return r.link_pose(r.suction.frame)[:3, 3]
+    return r.frame_pose(r.suction.frame)[:3, 3]
 
 
 def test_suction_lifts_a_postcard_and_drops_it_when_off(make_backend) -> None:

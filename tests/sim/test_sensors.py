@@ -66,8 +66,8 @@ def test_wrist_force_torque_reads_a_pull_on_the_hand(make_backend) -> None:
         b.step(0.05)
     r.wrist_ft.reset()
     assert np.linalg.norm(r.wrist_ft.wrench.force) < 0.5
-    palm = r.link_index(r.description.ee_link)
-    pos = r.link_pose(palm)[:3, 3].tolist()
+    palm = r.real_link(r.description.ee_link)
+    pos = r.frame_pose(r.description.ee_link)[:3, 3].tolist()
     for _ in range(24):
         b.pc.applyExternalForce(r.body, palm, (0.0, 0.0, -20.0), pos, pb.WORLD_FRAME)
         b.pc.stepSimulation()
