@@ -35,6 +35,7 @@ Its clauses and tasks are shown and the tasks are queued for the robot.
   :cancel          halt the running task (the robot stops, the skills clean up)
   :clear           drop the pending tasks
   :wait [SECONDS]  wait until the queue has nothing left to do (for scripts)
+  :wait running    wait until a task is running (for scripts)
   :arena FILE      parse with another arena file from now on
   :quit            leave (Ctrl-D too)
 Tab completes rooms, locations, objects, names and categories."""
@@ -142,8 +143,8 @@ class Session:
         self.out.print({"pause": "paused: no new task starts", "resume": "resumed",
                         "cancel": "cancelling the running task", "clear": "pending tasks dropped"}[op])
 
-    def wait(self, seconds: float) -> None:
-        """Block the prompt until the queue is idle (wall time; the robot's time runs in the queue)."""
+    def wait(self, seconds: float, until_running: bool = False) -> None:
+        """Block the prompt until the queue is idle, or until a task runs (wall time)."""
         import time
 
         if self.queue is None:
@@ -152,8 +153,11 @@ class Session:
         deadline = time.monotonic() + seconds
         while time.monotonic() < deadline:
             snap = self.queue.snapshot()
+            if until_running and snap.current is not None:
+                self.out.print(f"running {snap.current.brief()}")
+                return
             settled = self.runner.ticks >= self.enqueued_at + 2 or not self.thread.is_alive()
-            if settled and snap.current is None and not snap.pending and not snap.inbox:
+            if not until_running and settled and snap.current is None and not snap.pending and not snap.inbox:
                 self.out.print("queue idle")
                 return
             time.sleep(0.02)
@@ -186,7 +190,16 @@ class Session:
             elif word in (":pause", ":resume", ":cancel", ":clear"):
                 self.control(word[1:])
             elif word == ":wait":
-                self.wait(float(rest) if rest.strip() else 600.0)
+                arg = rest.split()
+                until_running = bool(arg) and arg[0] == "running"
+                if until_running:
+                    arg = arg[1:]
+                try:
+                    seconds = float(arg[0]) if arg else 600.0
+                except ValueError:
+                    self.out.print("usage: :wait [running] [SECONDS]", markup=False)
+                    return True
+                self.wait(seconds, until_running)
             elif word == ":arena":
                 self.switch_arena(rest.strip())
             else:

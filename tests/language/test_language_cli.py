@@ -159,3 +159,40 @@ def test_repl_tab_completes_arena_names_in_a_terminal(tmp_path):
         if proc.poll() is None:
             proc.kill()
         os.close(master)
+
+
+SLOW_MACHINE = """\
+version: 1
+name: {kind}
+inputs:
+  to: {{type: str, default: ""}}
+  object: {{type: str, default: ""}}
+  category: {{type: str, default: ""}}
+  where: {{type: str, default: ""}}
+outcomes: [succeeded, failed]
+initial: act
+states:
+  act:
+    skill: wait
+    params: {{seconds: 0.5}}
+"""
+
+
+def test_repl_pause_clear_resume_and_cancel_act_on_the_running_queue(tmp_path):
+    tasks = tmp_path / "tasks"
+    tasks.mkdir()
+    for kind in ("navigate", "find_object", "pick", "give"):
+        (tasks / f"{kind}.yaml").write_text(SLOW_MACHINE.format(kind=kind))
+    sentence = "Go to the kitchen then find a cup and take it and bring it to me"
+    lines = (f"{sentence}\n:pause\n:clear\n:resume\n:wait 30\n:tasks\n"
+             f"{sentence}\n:wait running 30\n:cancel\n:wait 30\n:tasks\n:quit\n")
+    proc = _repl(lines, "--tasks", str(tasks), env=_env(tmp_path))
+    out = proc.stdout
+    assert proc.returncode == 0, proc.stderr
+    assert "paused: no new task starts" in out and "pending tasks dropped" in out and "resumed" in out
+    first, second = out.split("cancelling the running task")
+    # pausing at once and clearing dropped the pending tasks: at most the one already started ran
+    assert first.count("-> succeeded") <= 1 and "pending  " not in first.split("queue (")[-1]
+    # cancel halts the running task (recorded as cancelled); the rest of the sentence runs
+    assert "-> cancelled" in second
+    assert second.count("-> succeeded") >= 4
