@@ -12,7 +12,21 @@ updates the discourse context that later clauses read:
 * "me" is the operator, who waits at the instruction point (``navigate(to=operator)``).
 
 Counting and telling end with a return to the operator and a spoken answer, because the
-question was asked there. Tasks are plain ``{"kind", "args"}`` dicts here; :func:`to_tasks` makes
+question was asked there.
+
+The task kinds and their arguments (each kind is the machine ``missions/tasks/<kind>.yaml``;
+every argument is optional unless the kind makes no sense without it; ``$it``, ``$them``,
+``$answer``, ``$count`` are blackboard references the earlier tasks of the sentence write):
+
+    navigate(to)                         a location, a room, ``operator`` or ``$answer``
+    find_object(object | category, where, candidates, count, position, relation, reference, property)
+    pick(object)   place(object, on)   give(object, to)
+    find_person(name, gesture, pose, gender, color, clothes, where)
+    follow(person, to)   guide(person, to)   remember(person)
+    say(info, to)   ask(person, question)   answer(person)
+    count(what=objects|persons, category, object, gesture, pose, gender, color, clothes, where)
+    describe(person, info) | describe(what=objects, category, property, count, where)
+    serve(category, where, candidates) Tasks are plain ``{"kind", "args"}`` dicts here; :func:`to_tasks` makes
 :class:`engine.tasks.Task` entries of them.
 """
 
