@@ -93,12 +93,13 @@ fallback:        # paraphrases the grammars do not cover (2026 LLM rephrasing, f
     answer: [answer, respond to, reply to]
   filler: [could you, could you please, can you, can you please, would you, would you please, will you,
            please, kindly, robot, hey, hi, ok, okay, i want you to, i need you to, i would like you to,
-           go ahead and, for me, over, back, quickly, now, just, also, first, there, right away,
+           go ahead and, over, back, quickly, now, just, also, first, there, right away,
            thanks, thank you, afterwards please, some]
   separators: [",", and, then, and then, after that, afterwards, next, finally, once there, when you are there]
   structural: [the, a, an, to, from, "on", in, at, of, into, onto, inside, with, my, your, its, that, this,
                is, are, there, which, what, where, who, you, up, down, out, one, near, by, located,
-               person, someone, somebody, people, their, them a, object, objects, thing, item]
+               person, someone, somebody, their, object, objects, thing, item, for]
+  people: [people, persons, everyone, everybody]
   operator: [me, us, back to me]
   pronoun_object: [it, that, this one, the object]
   pronoun_person: [them, him, her, that person]

@@ -49,7 +49,8 @@ def _closed_table() -> tuple[dict[str, tuple[str, str]], int]:
     """Phrase -> (role, value) of the fallback's closed words; a verb reading wins over filler."""
     data = closed_lists()["fallback"]
     table: dict[str, tuple[str, str]] = {}
-    for role in ("structural", "filler", "separators", "operator", "pronoun_object", "pronoun_person", "questions"):
+    for role in ("structural", "filler", "separators", "operator", "pronoun_object", "pronoun_person", "questions",
+                 "people"):
         for phrase in data[role]:
             table.setdefault(phrase.lower(), (role, phrase))
     for key in ("gestures", "poses"):
@@ -61,13 +62,15 @@ def _closed_table() -> tuple[dict[str, tuple[str, str]], int]:
             table[phrase.lower()] = ("verb", action)
     for topic in closed_lists()["gpsr"]["talk"]:
         table[topic.lower()] = ("talk", topic)
+    for info in closed_lists()["gpsr"]["pers_info"]:
+        table[info.lower()] = ("info", info)
     longest = max(len(k.split()) for k in table)
     return table, longest
 
 
 _ROLE = {"structural": "struct", "filler": "filler", "separators": "sep", "operator": "operator",
          "pronoun_object": "it", "pronoun_person": "them", "verb": "verb", "gestures": "person",
-         "poses": "person", "talk": "talk", "questions": "question"}
+         "poses": "person", "talk": "talk", "questions": "question", "people": "people", "info": "info"}
 
 
 def tag(sentence: str, lexicon: Lexicon) -> list[Item]:
@@ -122,7 +125,12 @@ def _segments(items: list[Item]) -> list[list[Item]]:
                 it.prep = prep
                 prep = ""
             segs[-1].append(it)
-    return [s for s in segs if s]
+    # "go and find Morgan": a bare "go" before another clause only says the robot will move
+    return [s for k, s in enumerate(segs) if s and not (k + 1 < len(segs) and _bare_go(s))]
+
+
+def _bare_go(seg: list[Item]) -> bool:
+    return all(i.role in ("verb", "operator") for i in seg) and [i.value for i in seg if i.role == "verb"] == ["go"]
 
 
 @dataclass
@@ -138,6 +146,8 @@ class _Segment:
     question: bool
     to_me: bool
     them: bool
+    info: list[Item]
+    crowd: bool  # "people", "everyone": counting or addressing all persons
 
     @classmethod
     def of(cls, seg: list[Item]) -> _Segment:
@@ -155,6 +165,8 @@ class _Segment:
             question=any(i.role == "question" for i in seg),
             to_me=any(i.role == "operator" for i in seg),
             them=any(i.role == "them" for i in seg),
+            info=[i for i in seg if i.role == "info"],
+            crowd=any(i.role == "people" for i in seg),
         )
 
 
@@ -242,6 +254,11 @@ class _Frames:
         self.person = True
         return True
 
+    def place_arg(self, item: Item) -> dict[str, str]:
+        if "loc" in item.classes:
+            return {"location": self.canon(item, "loc")}
+        return {"room": self.canon(item, "room")}
+
     def to_place(self, item: Item) -> str:
         return self.canon(item, "loc", "room")
 
@@ -274,6 +291,8 @@ class _Frames:
                 self.holding = False
             return True
         if verb == "deliver":
+            if not s.names and any(p.prep in ("to", "into") and "plcmt" not in p.classes for p in s.places):
+                return False  # "bring a banana to the living room": no clause puts a thing in a room
             if s.names and s.places:
                 self.add("deliverObjToNameAtBeac", name=self.canon(s.names[0], "name"),
                          room=self.canon(s.places[-1], "room", "loc"))
@@ -294,6 +313,9 @@ class _Frames:
             return self.count(s)
         if verb == "tell" and s.to_me and not s.talk and self.clauses and self.clauses[-1]["kind"] in _REPORTS:
             return True  # "... and tell me": counting and describing report back anyway
+        if verb == "tell" and s.to_me and s.info and s.places:  # "tell me the name of the person at ..."
+            self.add("tellPrsInfoInLoc", info=s.info[0].value, **self.place_arg(s.places[-1]))
+            return True
         if verb == "greet":
             if not (s.names and s.places):
                 return False
@@ -330,6 +352,15 @@ class _Frames:
         return False
 
     def count(self, s: _Segment) -> bool:
+        rooms = [p for p in s.places if "room" in p.classes]
+        if (s.crowd or s.people) and rooms:  # "how many people are in the kitchen"
+            args = {}
+            if s.people:
+                value = s.people[0].value
+                key = "pose" if value.split()[0] in ("sitting", "standing", "lying") else "gesture"
+                args[key] = value.replace("person", "persons")
+            self.add("countPrsInRoom", **args, room=self.canon(rooms[-1], "room"))
+            return True
         plcmt = [p for p in s.places if "plcmt" in p.classes]
         if s.things and plcmt:
             thing = s.things[0]

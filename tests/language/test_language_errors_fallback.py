@@ -84,6 +84,10 @@ def test_paraphrase_keeps_the_entities(apartment):
     "Could you dance with the cat in the kitchen",
     "Make me a sandwich",
     "kitchen cola",
+    "Bring a banana to the living room",  # no clause puts a thing down in a room: refuse, do not guess
+    "Fetch a drink from the fridge",  # "fridge" is not the arena's "refrigerator"
+    "Go to the moon",
+    "Bring me something nice",
 ])
 def test_low_confidence_is_a_refusal_saying_what_was_recognised(apartment, sentence):
     u = apartment.understand(sentence)
@@ -119,6 +123,16 @@ PARAPHRASES = {
     "Bring the apple to Morgan in the office": ["goToLoc", "findObj", "takeObj", "deliverObjToNameAtBeac"],
     "Head to the living room and follow the person who is waving": ["goToLoc", "findPrs", "followPrs"],
     "Go to the couch and tell the time to Alex": ["goToLoc", "meetName", "talkInfo"],
+    "Could you find the person raising their left arm in the bedroom and tell them what day is today":
+        ["goToLoc", "findPrs", "talkInfo"],
+    "Please grab an apple from the coffee table and hand it to Jamie in the kitchen":
+        ["goToLoc", "findObj", "takeObj", "deliverObjToNameAtBeac"],
+    "Can you lead Charlie from the entrance to the kitchen?": ["goToLoc", "meetName", "guidePrsToBeacon"],
+    "Tell me how many people are in the kitchen": ["countPrsInRoom"],
+    "Walk over to the hallway cabinet and grab the sponge for me":
+        ["goToLoc", "findObj", "takeObj", "deliverObjToMe"],
+    "Go and find Morgan in the office then follow him": ["goToLoc", "meetName", "followPrs"],
+    "Could you please tell me the name of the person sitting on the couch?": ["tellPrsInfoInLoc"],
 }
 
 
