@@ -213,6 +213,8 @@ class PathFollower:
         cfg, lim, st = self.cfg, self.lim, self.state
         x, y, yaw = pose
         here = np.array([x, y])
+        if self._last_t is None:
+            st.progress_at = now  # the clock of this follower starts at its first tick
         xy, s, vprof = self.profile.xy, self.profile.s, self.profile.v
         # progress: nearest sample in a window ahead of the last index
         lo, hi = st.index, min(len(s), st.index + 40)

@@ -31,6 +31,19 @@ class LogOddsMapper:
         self.logodds = np.zeros((h, w), dtype=np.float32)
         self.l_occ, self.l_free, self.clamp, self.max_range = l_occ, l_free, clamp, max_range
         self.scans = 0
+        self.hit_box = [math.inf, math.inf, -math.inf, -math.inf]  # xmin, ymin, xmax, ymax of hits
+
+    def clear_footprint(self, x: float, y: float, radius: float) -> None:
+        """Mark the cells under the robot free: it stands there (costmap_2d's footprint clearing),
+        and its own laser cannot see the floor under it."""
+        h, w = self.logodds.shape
+        ox, oy, _ = self.origin
+        n = int(math.ceil(radius / self.resolution))
+        r0, c0 = int((y - oy) / self.resolution), int((x - ox) / self.resolution)
+        rr, cc = np.mgrid[r0 - n : r0 + n + 1, c0 - n : c0 + n + 1]
+        d = np.hypot((cc + 0.5) * self.resolution + ox - x, (rr + 0.5) * self.resolution + oy - y)
+        ok = (d <= radius) & (rr >= 0) & (rr < h) & (cc >= 0) & (cc < w)
+        self.logodds[rr[ok], cc[ok]] = np.minimum(self.logodds[rr[ok], cc[ok]], -self.clamp)
 
     def integrate(self, ranges: np.ndarray, angles: np.ndarray, sensor_pose: tuple[float, float, float]) -> None:
         """Add one scan taken from ``sensor_pose`` = (x, y, yaw) of the sensor in the world."""
@@ -60,6 +73,10 @@ class LogOddsMapper:
         hr = np.floor((ey - oy) / self.resolution).astype(int)
         ok = (hr >= 0) & (hr < h) & (hc >= 0) & (hc < w)
         hit_idx = np.unique(hr[ok] * w + hc[ok])
+        if ex.size:
+            b = self.hit_box
+            self.hit_box = [min(b[0], float(ex.min())), min(b[1], float(ey.min())),
+                            max(b[2], float(ex.max())), max(b[3], float(ey.max()))]
         free_idx = np.setdiff1d(free_idx, hit_idx, assume_unique=True)
         flat = self.logodds.ravel()
         flat[free_idx] += self.l_free
@@ -82,3 +99,46 @@ def frontiers(grid: OccupancyGrid, reachable: np.ndarray) -> np.ndarray:
     unknown = grid.data == UNKNOWN
     near_unknown = ndimage.binary_dilation(unknown, structure=np.ones((3, 3), bool))
     return np.argwhere(reachable & near_unknown)
+
+
+def close_furniture(grid: OccupancyGrid, leg_area: float = 0.04, span: float = 1.6) -> OccupancyGrid:
+    """Fill the footprint of furniture the laser sees only as legs.
+
+    A planar lidar at 18 cm sees the legs of a table, not its top, so the bare map has gaps the
+    robot's body (and its head at 1 m) would not fit through. Small isolated blobs (legs,
+    at most ``leg_area`` m^2) that lie within ``span`` of each other in groups of three or more
+    are taken as one piece of furniture and the convex hull of the group is marked occupied.
+    """
+    import cv2
+    from scipy import ndimage
+    from scipy.cluster.hierarchy import fcluster, linkage
+
+    occ = grid.data == OCCUPIED
+    labels, n = ndimage.label(occ, structure=np.ones((3, 3), bool))
+    if n == 0:
+        return grid
+    sizes = ndimage.sum(occ, labels, index=np.arange(1, n + 1)) * grid.resolution**2
+    small = np.flatnonzero(sizes <= leg_area) + 1
+    if small.size < 3:
+        return grid
+    # a fragment next to a wall is a piece of wall the laser saw through a gap, not a leg
+    big = np.isin(labels, np.flatnonzero(sizes > leg_area) + 1)
+    near_wall = ndimage.distance_transform_edt(~big) * grid.resolution < 0.25
+    small = np.array([m for m in small if not np.any(near_wall[labels == m])], dtype=int)
+    if small.size < 3:
+        return grid
+    cents = np.array(ndimage.center_of_mass(occ, labels, small)) * grid.resolution
+    # complete linkage: every two legs of one piece are within ``span`` of each other
+    comp = fcluster(linkage(cents, method="complete"), t=span, criterion="distance") - 1
+    k = int(comp.max()) + 1
+    data = grid.data.copy()
+    for g in range(k):
+        members = small[comp == g]
+        if members.size < 3:
+            continue
+        rr, cc = np.nonzero(np.isin(labels, members))
+        hull = cv2.convexHull(np.column_stack([cc, rr]).astype(np.int32))
+        filled = np.zeros(data.shape, np.uint8)
+        cv2.fillConvexPoly(filled, hull, 1)
+        data[filled.astype(bool)] = OCCUPIED
+    return OccupancyGrid(data, grid.resolution, grid.origin, grid.occupied_thresh, grid.free_thresh)

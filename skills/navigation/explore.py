@@ -1,0 +1,176 @@
+"""Build an occupancy map by driving the robot through its world (frontier exploration).
+
+The robot starts wherever the backend puts it and repeats: integrate the lidar scan into the
+log-odds grid at the pose the base reports (mapping with known poses, not SLAM), find the
+frontiers (reachable free space next to unknown space; Yamauchi 1997), plan to the nearest one
+with the navigation planner on the map so far, and drive there with the path follower, scanning
+every tick. It stops when no reachable frontier is left or the time budget is spent. Nothing is
+read from the world file's geometry: what is in the map is what the laser saw.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+from scipy import ndimage
+
+from skills.navigation.controller import FollowerConfig, PathFollower
+from skills.navigation.grid import GoalError, OccupancyGrid
+from skills.navigation.limits import BaseLimits
+from skills.navigation.mapping import LogOddsMapper, close_furniture
+from skills.navigation.planner import NavPlanner
+
+
+@dataclass
+class ExploreReport:
+    grid: OccupancyGrid
+    sim_time: float
+    goals: int
+    scans: int
+    distance: float
+    reason: str
+
+
+def _pose(p) -> tuple[float, float, float]:
+    return float(p.x), float(p.y), float(p.yaw)
+
+
+def _scan_pose(scan) -> tuple[float, float, float]:
+    m = np.asarray(scan.pose, dtype=float)
+    return float(m[0, 3]), float(m[1, 3]), math.atan2(m[1, 0], m[0, 0])
+
+
+def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_extent: float = 15.0,
+            resolution: float = 0.05, dt: float = 0.1, budget: float = 600.0, max_range: float = 8.0,
+            log: Callable[[str], None] = lambda s: None) -> ExploreReport:
+    """Explore until no frontier is reachable; returns the map cropped to what was seen."""
+    start = _pose(robot.base.pose)
+    mapper = LogOddsMapper(start[0] - half_extent, start[1] - half_extent, start[0] + half_extent,
+                           start[1] + half_extent, resolution, max_range=max_range)
+    t, goals, dist = 0.0, 0, 0.0
+    last = start
+
+    def sense() -> None:
+        s = robot.lidar.scan()
+        mapper.integrate(s.ranges, s.angles, _scan_pose(s))
+        p = robot.base.pose
+        mapper.clear_footprint(p.x, p.y, limits.radius)
+
+    # a slow turn on the spot first: the laser is blind behind the base
+    for _ in range(int(round(2 * math.pi / (0.8 * dt)))):
+        robot.base.command_velocity(0.0, 0.0, 0.8)
+        step(dt)
+        t += dt
+        sense()
+    robot.base.command_velocity(0.0, 0.0, 0.0)
+    failed: list[tuple[float, float]] = []
+    reason = "no reachable frontier left"
+    while t < budget:
+        grid = mapper.grid()
+        planner = NavPlanner(grid, limits.radius + 0.03, limits.max_linear_speed, limits.max_linear_acceleration)
+        here = _pose(robot.base.pose)
+        target = _nearest_frontier(grid, planner, here, failed, mapper.hit_box)
+        if target is None:
+            break
+        try:
+            path = planner.plan(here[:2], target)
+        except GoalError:
+            failed.append(target)
+            continue
+        goals += 1
+        log(f"t={t:6.1f}s frontier {goals} at ({target[0]:.2f}, {target[1]:.2f}), {path.length:.2f} m")
+        fol = PathFollower(path.profile, math.atan2(target[1] - here[1], target[0] - here[0]), limits,
+                           config=FollowerConfig(goal_tolerance=0.1, yaw_tolerance=math.pi))
+        t_goal = t
+        while t < budget and t - t_goal < 60.0:
+            p = _pose(robot.base.pose)
+            sense()
+            vx, vy, wz = fol.step(t, p, np.zeros((0, 2)), dt)
+            if fol.state.status != "following":
+                break
+            robot.base.command_velocity(vx, vy, wz)
+            step(dt)
+            t += dt
+            dist += math.hypot(p[0] - last[0], p[1] - last[1])
+            last = p
+            # re-target once the frontier has been seen (its cell is no longer next to unknown)
+            if int(round(t / dt)) % 20 == 0:
+                r, c = grid.world_to_cell(*target)
+                lo = mapper.logodds[max(r - 3, 0) : r + 4, max(c - 3, 0) : c + 4]
+                if np.all(np.abs(lo) > 0.5):
+                    break
+        # Visited or unreachable: either way not a target again (a frontier that survives a visit
+        # is unknown space the laser cannot see into, such as the inside of a cabinet).
+        failed.append(target)
+        robot.base.command_velocity(0.0, 0.0, 0.0)
+        step(dt)
+        t += dt
+    else:
+        reason = f"time budget of {budget:.0f} s spent"
+    robot.base.command_velocity(0.0, 0.0, 0.0)
+    return ExploreReport(close_furniture(_crop(mapper.grid())), t, goals, mapper.scans, dist, reason)
+
+
+def _nearest_frontier(grid: OccupancyGrid, planner: NavPlanner, here, failed,
+                      hit_box: list[float] | None = None) -> tuple[float, float] | None:
+    """The traversable cell nearest (by geodesic distance) to the robot that sees unknown space.
+
+    Only frontiers inside the box of everything the laser has hit count: beyond an open front
+    door the beams return nothing, and exploring that is a walk into the void."""
+    from scipy.sparse.csgraph import dijkstra
+
+    trav = planner.costmap.traversable
+    unknown = grid.data == -1
+    reach = int(math.ceil((planner.costmap.radius + 0.25) / grid.resolution))
+    yy, xx = np.mgrid[-reach : reach + 1, -reach : reach + 1]
+    disc = yy**2 + xx**2 <= reach**2
+    # a few unknown cells here and there (under furniture) are not worth a trip
+    big_unknown = ndimage.binary_opening(unknown, structure=np.ones((3, 3), bool))
+    near_unknown = ndimage.binary_dilation(big_unknown, structure=disc)
+    cand = trav & near_unknown
+    if hit_box is not None and math.isfinite(hit_box[0]):
+        rows, cols = np.mgrid[0 : grid.shape[0], 0 : grid.shape[1]]
+        x, y = grid.cell_to_world(rows, cols)
+        cand &= (x > hit_box[0]) & (x < hit_box[2]) & (y > hit_box[1]) & (y < hit_box[3])
+    if not cand.any():
+        return None
+    r0, c0 = grid.world_to_cell(here[0], here[1])
+    if not (0 <= r0 < trav.shape[0] and 0 <= c0 < trav.shape[1]):
+        return None
+    from skills.navigation.astar import GridAStar
+
+    ga = GridAStar(trav, landmarks=0)
+    d = dijkstra(ga.graph(), indices=ga.flat(r0, c0) if trav[r0, c0] else _nearest_flat(ga, trav, r0, c0))
+    h, w = trav.shape
+    dist = d.reshape(h + 2, w + 2)[1:-1, 1:-1]
+    dist = np.where(cand, dist, np.inf)
+    for fx, fy in failed:
+        fr, fc = grid.world_to_cell(fx, fy)
+        dist[max(fr - 10, 0) : fr + 11, max(fc - 10, 0) : fc + 11] = np.inf
+    if not np.isfinite(dist).any():
+        return None
+    r, c = np.unravel_index(int(np.argmin(dist)), dist.shape)
+    return grid.cell_to_world(int(r), int(c))
+
+
+def _nearest_flat(ga, trav: np.ndarray, r0: int, c0: int) -> int:
+    from skills.navigation.grid import nearest_free
+
+    near = nearest_free(trav, r0, c0)
+    return ga.flat(*near) if near is not None else ga.flat(r0, c0)
+
+
+def _crop(grid: OccupancyGrid, margin: int = 10) -> OccupancyGrid:
+    known = grid.data != -1
+    if not known.any():
+        return grid
+    rows = np.flatnonzero(known.any(axis=1))
+    cols = np.flatnonzero(known.any(axis=0))
+    r0, r1 = max(rows[0] - margin, 0), min(rows[-1] + margin + 1, grid.shape[0])
+    c0, c1 = max(cols[0] - margin, 0), min(cols[-1] + margin + 1, grid.shape[1])
+    ox, oy, yaw = grid.origin
+    return OccupancyGrid(grid.data[r0:r1, c0:c1].copy(), grid.resolution,
+                         (ox + c0 * grid.resolution, oy + r0 * grid.resolution, yaw))
