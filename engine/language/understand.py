@@ -96,6 +96,7 @@ class _Failure:
     expected: set[str]
     known: tuple[str, ...]
     built: Built
+    state: Any = None  # the LALR parser state at the failure
 
 
 class FrontEnd:
@@ -113,7 +114,7 @@ class FrontEnd:
             try:
                 clauses = built.parse(sentence)
             except NoPhrase as exc:
-                failures.append(_Failure(exc.index, _truly_accepted(exc.state, exc.expected), exc.known, built))
+                failures.append(_Failure(exc.index, exc.expected, exc.known, built, exc.state))
                 continue
             except UnexpectedInput as exc:
                 failures.append(self._from_lark(sentence, exc, built))
@@ -139,12 +140,12 @@ class FrontEnd:
     @staticmethod
     def _from_lark(sentence: str, exc: UnexpectedInput, built: Built) -> _Failure:
         ws = words(sentence)
-        expected = _truly_accepted(getattr(exc, "state", None), set(getattr(exc, "expected", set()) or set()))
+        expected = set(getattr(exc, "expected", set()) or set())
         index = len(ws)
         if isinstance(exc, UnexpectedToken) and exc.token.type != "$END":
             pos = exc.token.start_pos or 0
             index = next((i for i, (_, s) in enumerate(ws) if s >= pos), len(ws))
-        return _Failure(index, expected, (), built)
+        return _Failure(index, expected, (), built, getattr(exc, "state", None))
 
     def _describe_expected(self, f: _Failure) -> list[str]:
         lex = f.built.lexicon
@@ -204,6 +205,7 @@ class FrontEnd:
             return Understanding(sentence, False, error="empty command", position={"char": 0, "word": "", "index": 0},
                                  hint="say a command such as 'go to the kitchen then find a cup and bring it to me'")
         f = max(failures, key=lambda x: x.index)
+        f.expected = _truly_accepted(f.state, f.expected)  # only for the failure that is reported
         expected = self._describe_expected(f)
         if f.index >= len(ws):
             pos = {"char": len(sentence.rstrip(" .!?")), "word": "", "index": len(ws)}
