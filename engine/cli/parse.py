@@ -14,9 +14,22 @@ import sys
 from collections.abc import Iterable, Iterator
 
 SUMMARY = "parse GPSR command sentences into clauses and tasks"
+DESCRIPTION = """\
+Parse RoboCup@Home GPSR commands (the current generator's and the 2016-2019 GPSRCmdGen forms)
+against an arena's vocabulary; a paraphrase the grammars do not cover goes to a fallback that
+says so ("method": "fallback") with a confidence, or refuses. Exit status 0 when every line
+parsed, 1 otherwise."""
+EPILOG = """\
+examples:
+  homebot parse "Go to the kitchen then find a cup and take it and bring it to me"
+  homebot parse --jsonl < commands.txt
+  homebot parse --arena missions/arenas/eindhoven2024.yaml "Tell me how many food there are on the dinner table"
+"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = EPILOG
     parser.add_argument("sentences", nargs="*", metavar="SENTENCE",
                         help="a command sentence (quote it); read from standard input when none is given")
     parser.add_argument("--arena", metavar="FILE",

@@ -25,6 +25,10 @@ from typing import Any
 from engine.errors import HomebotError
 
 SUMMARY = "type commands, see their tasks, run them on a robot"
+DESCRIPTION = """\
+An interactive command line for the robot: type a GPSR command, see its clauses and tasks, and
+the tasks are queued and run (each through missions/tasks/<kind>.yaml) on the backend. Tab
+completes the arena's names; history is kept in $XDG_STATE_HOME/homebot/history."""
 
 HELP = """\
 Type a command, e.g. "go to the kitchen then find a cup and take it and bring it to me".
@@ -44,6 +48,8 @@ COMMANDS = (":help", ":tasks", ":pause", ":resume", ":cancel", ":clear", ":wait"
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.formatter_class = argparse.RawDescriptionHelpFormatter
+    parser.epilog = HELP
     parser.add_argument("--arena", metavar="FILE", help="arena YAML to parse with (default: the simulated home's)")
     parser.add_argument("--backend", default=None,
                         help="backend that runs the queue: sim (default when installed) or dry")
