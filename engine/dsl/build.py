@@ -177,20 +177,28 @@ def default_tasks_dir() -> Path:
 def task_factory(tasks_dir: str | Path | None = None, skills: dict | None = None):
     """The executor's ``machine_factory``: Task -> the machine of ``<tasks_dir>/<kind>.yaml``.
 
-    ``tasks_dir`` defaults to :func:`default_tasks_dir`. Each kind's file is validated once (on
-    first use; an invalid or missing file raises :class:`~engine.errors.SourceErrors`, which the
-    task queue records as that task's failure) and a fresh machine is built per task, with the
-    task's ``args`` written as the machine's inputs on entry.
+    ``tasks_dir`` defaults to :func:`default_tasks_dir`. Each kind's file is validated on first
+    use and again whenever it changed on disk since (edit a task machine while the REPL runs and
+    the next task of that kind uses the new version - hot reload at task boundaries, never inside
+    a running task). An invalid or missing file raises :class:`~engine.errors.SourceErrors`, which
+    the task queue records as that task's failure. A fresh machine is built per task, with the
+    task's ``args`` as the machine's inputs.
     """
     from engine.dsl.validate import Validator
 
     folder = Path(tasks_dir) if tasks_dir is not None else default_tasks_dir()
-    cache: dict[str, MissionFile] = {}
+    cache: dict[str, tuple[tuple[int, int], MissionFile]] = {}
 
     def factory(task: Any) -> Node:
-        mf = cache.get(task.kind)
-        if mf is None:
-            path = folder / f"{task.kind}.yaml"
+        path = folder / f"{task.kind}.yaml"
+        try:
+            stat = path.stat()
+            stamp = (stat.st_mtime_ns, stat.st_size)
+        except OSError:
+            stamp = (0, 0)
+        hit = cache.get(task.kind)
+        mf = hit[1] if hit is not None and hit[0] == stamp else None
+        if mf is None:  # first use, or the file was edited since: validate it (again) first
             if not path.exists():
                 from engine.errors import HomebotError
                 from engine.registry import unknown_name_hint
@@ -199,7 +207,7 @@ def task_factory(tasks_dir: str | Path | None = None, skills: dict | None = None
                 raise HomebotError(f"no machine for task kind {task.kind!r} (looked for {path})",
                                    hint=unknown_name_hint(task.kind, known, "task kinds"), reference="unknown-task")
             mf = Validator(skills).validate(path)
-            cache[task.kind] = mf
+            cache[task.kind] = (stamp, mf)
         return build_task(mf, task)
 
     return factory

@@ -341,3 +341,34 @@ def test_include_with_is_checked(tmp_path: Path) -> None:
     got = [(p.line, p.column, p.message) for p in info.value.problems]
     assert got == [(8, 15, "input 'n' of 'sub.yaml' is int, but 'many' is str"),
                    (8, 21, "'sub.yaml' has no input 'm'")]
+
+
+def test_task_factory_reloads_an_edited_machine_and_revalidates_it(tmp_path: Path) -> None:
+    import os
+
+    body = """\
+        version: 1
+        name: greet
+        outcomes: [succeeded, failed]
+        initial: hello
+        states:
+          hello:
+            skill: log
+            params: {message: WORDS}
+        """
+    path = write(tmp_path, "tasks/greet.yaml", body.replace("WORDS", "first"))
+    factory = task_factory(tmp_path / "tasks", SKILLS)
+
+    def said() -> list[str]:
+        logs: list[str] = []
+        Runner(factory(Task(kind="greet", id="t1")), log=lambda p, m: logs.append(m)).run()
+        return logs
+
+    assert said() == ["first"]
+    write(tmp_path, "tasks/greet.yaml", body.replace("WORDS", "second version"))
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 10**9))
+    assert said() == ["second version"]
+    write(tmp_path, "tasks/greet.yaml", body.replace("log", "lgo"))
+    os.utime(path, ns=(path.stat().st_atime_ns, path.stat().st_mtime_ns + 2 * 10**9))
+    with pytest.raises(SourceErrors, match="unknown skill 'lgo'"):
+        said()
