@@ -1,0 +1,121 @@
+"""``homebot trace FILE``: read a recorded run back - what happened, when, and what was active.
+
+The "inspect" step of write, validate, run, inspect, test: a trace from ``homebot run --trace``
+is summarised (mission, outcome, ticks, each task's outcome, every error), then its timeline
+is printed down to ``--depth`` path segments (machine states, not every leaf, by default), with
+log lines and task-queue changes. ``--at TICK`` shows the active state paths and the blackboard
+after that tick instead, rebuilt from the trace (RAFCON's history view, from a text file).
+``--jsonl`` prints the same as JSON Lines. Registered through the ``homebot.commands`` entry point.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+from typing import Any
+
+from engine.errors import HomebotError
+from engine.trace import active_by_tick, blackboard_by_tick, read_trace
+
+SUMMARY = "summarise a run's trace: outcome, tasks, errors, timeline; --at TICK for its state"
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("file", help="a JSON Lines trace written by `homebot run --trace FILE`")
+    parser.add_argument("--depth", type=int, default=3, help="timeline: deepest path level shown (default 3)")
+    parser.add_argument("--at", type=int, metavar="TICK", help="show active states and blackboard after TICK")
+    parser.add_argument("--jsonl", action="store_true", help="machine-readable output")
+
+
+def summarise(events: list[dict[str, Any]]) -> dict[str, Any]:
+    """The headline facts of a run (what ``homebot trace`` prints first)."""
+    start = next((e for e in events if e["event"] == "start"), {})
+    end = next((e for e in reversed(events) if e["event"] == "end"), None)
+    tasks = [
+        {"id": e["task"]["id"], "kind": e["task"]["kind"], "status": e.get("status", "skipped"), "t": e["t"]}
+        for e in events
+        if e["event"] == "queue" and e.get("op") in ("finish", "skip")
+    ]
+    return {
+        "root": start.get("root"),
+        "meta": {k: v for k, v in start.items() if k not in ("v", "tick", "t", "path", "event", "root")},
+        "status": end["status"] if end else None,
+        "reason": end["reason"] if end else "no end line: the run was killed or is still going",
+        "ticks": (events[-1]["tick"] + 1) if events else 0,
+        "t": events[-1]["t"] if events else 0.0,
+        "tasks": tasks,
+        "errors": [{"tick": e["tick"], "path": e["path"], "message": e["message"]} for e in events if e["event"] == "error"],
+    }
+
+
+def timeline(events: list[dict[str, Any]], depth: int) -> list[dict[str, Any]]:
+    """Node events down to ``depth`` path segments, plus every log, queue and error line."""
+    out = []
+    for e in events:
+        kind = e["event"]
+        if kind in ("enter", "exit", "halt"):
+            if e["path"].count("/") + 1 > depth:
+                continue
+        elif kind not in ("log", "queue", "error"):
+            continue
+        out.append(e)
+    return out
+
+
+def _line(e: dict[str, Any]) -> str:
+    head = f"{e['t']:9.2f}s {e['tick']:6d}  {e['event']:<5}  {e['path']}"
+    if e["event"] in ("exit", "halt"):
+        return f"{head}  -> {e['status']}"
+    if e["event"] in ("log", "error"):
+        return f"{head}: {e['message']}"
+    if e["event"] == "queue":
+        task = e.get("task")
+        what = f"{task['kind']}({', '.join(f'{k}={v}' for k, v in task['args'].items())}) [{task['id']}]" if task else ""
+        extra = f" -> {e['status']}" if "status" in e else ""
+        return f"{head}  {e['op']} {what}{extra}"
+    return head
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.depth < 1:
+        raise HomebotError(f"--depth must be >= 1, got {args.depth}")
+    events = read_trace(args.file)
+    if not events:
+        raise HomebotError(f"{args.file} holds no trace events", hint="write one with `homebot run MISSION --trace FILE`")
+    if args.at is not None:
+        last = events[-1]["tick"]
+        if not 0 <= args.at <= last:
+            raise HomebotError(f"tick {args.at} is not in this trace", hint=f"its ticks run from 0 to {last}")
+        active = {}
+        for tick, paths in active_by_tick(events).items():
+            if tick <= args.at:
+                active = {"paths": paths}
+        bb: dict[str, Any] = {}
+        for tick, scopes in blackboard_by_tick(events).items():
+            if tick <= args.at:
+                bb = scopes
+        state = {"tick": args.at, "active": active.get("paths", []), "blackboard": bb}
+        if args.jsonl:
+            print(json.dumps(state))
+        else:
+            print(f"after tick {args.at}:")
+            print("  active: " + (" | ".join(state["active"]) or "(nothing)"))
+            for scope, values in bb.items():
+                print(f"  blackboard {scope or '(global)'}: " + ", ".join(f"{k}={v!r}" for k, v in values.items()))
+        return 0
+    summary = summarise(events)
+    lines = timeline(events, args.depth)
+    if args.jsonl:
+        print(json.dumps({"summary": summary}))
+        for e in lines:
+            print(json.dumps(e))
+        return 0
+    meta = ", ".join(f"{k}={v}" for k, v in summary["meta"].items())
+    print(f"{summary['root']} ({meta}): {summary['status']} ({summary['reason']}) after {summary['ticks']} ticks, {summary['t']:.2f} s")
+    for t in summary["tasks"]:
+        print(f"  task {t['id']} {t['kind']}: {t['status']}")
+    for err in summary["errors"]:
+        print(f"  error at tick {err['tick']} in {err['path'] or '(run)'}: {err['message']}")
+    for e in lines:
+        print(_line(e))
+    return 0
