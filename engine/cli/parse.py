@@ -35,6 +35,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--arena", metavar="FILE",
                         help="arena YAML (rooms, locations, names, objects, categories); default: the simulated home's")
     parser.add_argument("--jsonl", action="store_true", help="one JSON object per input line")
+    parser.add_argument("--strict", action="store_true",
+                        help="grammars only: no paraphrase fallback (what a closed grammar alone understands)")
 
 
 def _lines(args: argparse.Namespace) -> Iterator[str]:
@@ -51,6 +53,10 @@ def run(args: argparse.Namespace) -> int:
     from engine.language import front_end
 
     fe = front_end(args.arena)
+    if args.strict:
+        from engine.language import FrontEnd
+
+        fe = FrontEnd(fe.arena, use_fallback=False)
     for warning in fe.arena.warnings:
         print(warning, file=sys.stderr)
     all_ok = True

@@ -196,3 +196,11 @@ def test_repl_pause_clear_resume_and_cancel_act_on_the_running_queue(tmp_path):
     # cancel halts the running task (recorded as cancelled); the rest of the sentence runs
     assert "-> cancelled" in second
     assert second.count("-> succeeded") >= 4
+
+
+def test_parse_strict_has_no_fallback(capsys):
+    sentence = "Could you head over to the kitchen, grab a cola and bring it back to me?"
+    assert main(["parse", "--jsonl", sentence]) == 0
+    assert json.loads(capsys.readouterr().out)["method"] == "fallback"
+    assert main(["parse", "--jsonl", "--strict", sentence]) == 1
+    assert json.loads(capsys.readouterr().out)["ok"] is False

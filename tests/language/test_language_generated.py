@@ -74,3 +74,24 @@ def test_generated_2019_sentences(arena_name, arenas):
         assert u.ok and (u.method, u.grammar) == ("grammar", "gpsrcmdgen"), (sample.sentence, u.as_json())
         assert u.clauses == sample.clauses, sample.sentence
         assert u.steps, sample.sentence
+
+
+def test_the_same_grammar_under_earley_gives_the_same_clauses(arenas):
+    """The benchmark's baseline is the same generated grammar, not another one."""
+    from engine.language.build import build, earley_parser
+    from engine.language.lexicon import words
+
+    sys_path_benchmark = __import__("pathlib").Path(__file__).resolve().parents[2] / "benchmarks"
+    import importlib.util
+
+    spec = importlib.util.spec_from_file_location("parse_speed", sys_path_benchmark / "parse_speed.py")
+    bench = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(bench)
+    arena = arenas["eindhoven2024"]
+    lalr = build("gpsr", arena)
+    earley, builder = earley_parser("gpsr", arena)
+    gen = Generator(arena, seed=5)
+    for _ in range(25):
+        s = gen.sample().sentence
+        text = " ".join(w for w, _ in words(s) if w != ",")
+        assert bench._evaluate(earley.parse(text), builder) == lalr.parse(s), s

@@ -41,3 +41,42 @@ def test_a_corrupted_word_is_reported_where_it_is(apartment, seed, index, junk):
     if pos["word"]:
         assert sentence[pos["char"]:pos["char"] + len(pos["word"])].lower() == pos["word"]
     assert u.error and u.hint is None or isinstance(u.hint, str)
+
+
+def _vocabulary(fe) -> set[str]:
+    from engine.language.lexicon import closed_lists
+
+    words = set(fe.arena.all_names())
+    for section in ("gpsr", "gpsrcmdgen"):
+        for phrases in closed_lists()[section].values():
+            words.update(phrases)
+    return words
+
+
+@SETTINGS
+@given(seed=st.integers(0, 10**6))
+def test_clause_arguments_are_vocabulary_spelled_as_in_the_arena(eindhoven, seed):
+    vocab = _vocabulary(eindhoven)
+    sample = Generator(eindhoven.arena, seed).sample()
+    u = eindhoven.understand(sample.sentence.lower())
+    for clause in u.clauses:
+        for value in clause["args"].values():
+            assert value in vocab, (sample.sentence, value)
+
+
+@SETTINGS
+@given(seed=st.integers(0, 10**6), drop=st.integers(0, 30))
+def test_the_fallback_never_answers_below_its_threshold(apartment, seed, drop):
+    """Drop a word from a generated sentence: the result is a grammar parse, a fallback with a
+    confidence at or above the threshold, or a refusal; never a quiet guess."""
+    from engine.language.fallback import THRESHOLD
+
+    words = Generator(apartment.arena, seed).sample().sentence.split()
+    del words[drop % len(words)]
+    u = apartment.understand(" ".join(words))
+    if u.ok and u.method == "fallback":
+        assert u.confidence >= THRESHOLD
+    elif u.ok:
+        assert u.method == "grammar" and u.confidence is None
+    else:
+        assert u.error and u.position is not None
