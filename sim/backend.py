@@ -101,6 +101,10 @@ class SimBackend:
             self.robot.control(0.0, 1.0 / PHYSICS_HZ)
             self.pc.stepSimulation()
         self.robot.after_tick()
+        # objects at rest go to sleep (Bullet wakes them when anything touches them): a home full
+        # of things standing on shelves then costs nothing until the robot handles one
+        for bid in self.world.objects.values():
+            self.pc.changeDynamics(bid, -1, activationState=pb.ACTIVATION_STATE_SLEEP)
 
     def _now(self) -> float:
         return self.time

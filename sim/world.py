@@ -185,9 +185,12 @@ class SimWorld:
             house_parts.append(Part("box", (cx, cy, -0.05), (hx, hy, 0.05), plan.floor_colour))
         for w in world.walls:
             house_parts.append(Part("box", (w.cx, w.cy, w.z0 + w.hz), (w.hx, w.hy, w.hz), plan.wall_colour))
-        self.house = self._load(tmp, "house", [LinkSpec("house", house_parts)], (0, 0, 0), 0.0, "house")
+        # Static things are plain static rigid bodies (maximal coordinates): a fixed multibody is
+        # not "static" to Bullet's island builder and would keep every resting object awake.
+        self.house = self._load(tmp, "house", [LinkSpec("house", house_parts)], (0, 0, 0), 0.0, "house", maximal=True)
         for spec in world.pieces.values():
-            bid = self._load(tmp, f"piece_{spec.name}", spec.links, (spec.x, spec.y, 0.0), spec.yaw, spec.name)
+            bid = self._load(tmp, f"piece_{spec.name}", spec.links, (spec.x, spec.y, 0.0), spec.yaw, spec.name,
+                             maximal=len(spec.links) == 1)
             self.pieces[spec.name] = bid
             self._articulations(bid, spec)
         for spec in world.doors:
@@ -195,7 +198,10 @@ class SimWorld:
             self.pieces[spec.name] = bid
             self._articulations(bid, spec)
         for o in world.objects:
-            bid = self._load(tmp, f"object_{o.name}", object_links(o.model), (o.x, o.y, o.z), o.yaw, o.name, fixed=False)
+            # free objects as plain rigid bodies (maximal coordinates): they rest, sleep and cost
+            # a tenth of a one-link multibody in contact
+            bid = self._load(tmp, f"object_{o.name}", object_links(o.model), (o.x, o.y, o.z), o.yaw, o.name, fixed=False,
+                             maximal=True)
             pc.changeDynamics(bid, -1, lateralFriction=o.model.friction, rollingFriction=0.0005, spinningFriction=0.001,
                               restitution=0.0, linearDamping=0.04, angularDamping=0.04,
                               activationState=pb.ACTIVATION_STATE_ENABLE_SLEEPING)
@@ -208,11 +214,12 @@ class SimWorld:
         return self
 
     def _load(self, tmp: Path, file: str, links: list[LinkSpec], pos: tuple[float, float, float], yaw: float,
-              label: str, fixed: bool = True, orn: tuple[float, ...] | None = None, merge: bool = False) -> int:
+              label: str, fixed: bool = True, orn: tuple[float, ...] | None = None, merge: bool = False,
+              maximal: bool = False) -> int:
         path = write_urdf(tmp, file, links)
         q = orn if orn is not None else self.pc.getQuaternionFromEuler((0.0, 0.0, yaw))
         flags = pb.URDF_USE_INERTIA_FROM_FILE | (pb.URDF_MERGE_FIXED_LINKS if merge else 0)
-        bid = self.pc.loadURDF(str(path), pos, q, useFixedBase=fixed, flags=flags)
+        bid = self.pc.loadURDF(str(path), pos, q, useFixedBase=fixed, flags=flags, useMaximalCoordinates=maximal)
         if fixed:
             self.pc.changeDynamics(bid, -1, lateralFriction=0.8)
         self.names[bid] = label

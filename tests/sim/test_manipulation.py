@@ -68,6 +68,7 @@ def test_suction_lifts_a_postcard_and_drops_it_when_off(make_backend) -> None:
     b = make_backend("hsr")
     r = b.robot
     card = b.oracle.object_pose("postcard")[:3, 3]
+    rest = card[2]
     # palm straight down over the card, from above (lift first so the arm clears the table)
     assert run(b, r.base.go_abs(card[0] - 0.078, card[1] + 0.474, -math.pi / 2)).succeeded
     assert run(b, r.arm.move_to_joint_positions({"arm_lift_joint": 0.69, "arm_flex_joint": -1.57, "wrist_flex_joint": -1.57})).succeeded
@@ -92,17 +93,16 @@ def test_suction_lifts_a_postcard_and_drops_it_when_off(make_backend) -> None:
     run(b, r.suction.command(True))
     settle(b, 0.3)
     assert not r.suction.holding  # suction on, touching nothing: holds nothing
-    nozzle_to(top - 0.004)  # press onto the card
+    nozzle_to(top - 0.002)  # press onto the card
     settle(b, 0.3)
     assert r.suction.holding and r.suction.pressure_sensor
-    z0 = b.oracle.object_pose("postcard")[2, 3]
     assert nozzle_to(top + 0.07).succeeded
     settle(b, 0.5)
-    assert b.oracle.object_pose("postcard")[2, 3] - z0 > 0.05
+    assert b.oracle.object_pose("postcard")[2, 3] - rest > 0.05
     run(b, r.suction.command(False))
     settle(b, 1.5)
     assert not r.suction.holding
-    assert abs(b.oracle.object_pose("postcard")[2, 3] - z0) < 0.01  # back on the table
+    assert abs(b.oracle.object_pose("postcard")[2, 3] - rest) < 0.01  # back on the table
 
 
 def _push(b, body: int, link: int, force, point, seconds: float) -> None:  # type: ignore[no-untyped-def]
