@@ -95,3 +95,16 @@ def test_the_same_grammar_under_earley_gives_the_same_clauses(arenas):
         s = gen.sample().sentence
         text = " ".join(w for w, _ in words(s) if w != ",")
         assert bench._evaluate(earley.parse(text), builder) == lalr.parse(s), s
+
+
+def test_all_58_chains_of_the_generator_parse(apartment):
+    """gpsr-language.md §1.1: 23 main kinds, 13 follow-ups, 58 distinct chains in total."""
+    gen = Generator(apartment.arena, seed=11)
+    chains: dict[tuple[str, ...], str] = {}
+    for _ in range(30000):
+        sample = gen.sample()
+        chains.setdefault(tuple(c["kind"] for c in sample.clauses), sample.sentence)
+    assert len(chains) == 58
+    assert max(len(c) for c in chains) == 4  # goToLoc>findObj>takeObj>placeObjOnPlcmt and its kin
+    for chain, sentence in chains.items():
+        assert tuple(c["kind"] for c in apartment.understand(sentence).clauses) == chain
