@@ -162,7 +162,8 @@ def _mark(marks: dict[tuple, tuple[int, int]], loc: tuple, key: bool = False) ->
 
 _HINTS = {
     "extra_forbidden": "an arena file holds only rooms, locations, names, objects and categories "
-    "(a location: name, room, placement, category; an object: name, category; a category: singular, plural)",
+    "(a location: name, room, placement, category; an object: name, category; a category: singular, plural); "
+    "a world file of sim/worlds/ holds geometry beside them",
     "missing": "add the key",
     "string_type": "write the name as a plain string",
     "bool_type": "placement is true or false",
