@@ -263,93 +263,112 @@ class _Frames:
         return self.canon(item, "loc", "room")
 
     def fill(self, seg: list[Item]) -> bool:
+        """Fill the frames of one segment; False when its words make no clause."""
         s = _Segment.of(seg)
         verb = s.verb
         if verb is None:
             return False
         if verb in ("take", "deliver") and (s.names or s.people) and not s.things and not self.holding:
             verb = "guide"  # "take Alex to the kitchen", "bring Alex to the kitchen"
-        if verb == "go":
-            if not s.places:
-                return False
-            self.go(s.places[-1])
-            return True
-        if verb == "find" and s.things:
-            if s.places:
-                self.go(s.places.pop(0))
-            self.add("findObj", **self.thing_arg(s.things[0]))
-            return True
         if verb in ("take", "deliver", "place") and not self.fetch(s):
             return False
-        if verb == "take":
-            dest = [p for p in s.places if "plcmt" in p.classes]
-            if dest:  # "take the mug from the table to the desk"
-                self.add("placeObjOnPlcmt", on=self.canon(dest[-1], "plcmt"))
-                self.holding = False
-            elif s.to_me:  # "fetch me an apple"
-                self.add("deliverObjToMe")
-                self.holding = False
-            return True
-        if verb == "deliver":
-            if not s.names and any(p.prep in ("to", "into") and "plcmt" not in p.classes for p in s.places):
-                return False  # "bring a banana to the living room": no clause puts a thing in a room
-            if s.names and s.places:
-                self.add("deliverObjToNameAtBeac", name=self.canon(s.names[0], "name"),
-                         room=self.canon(s.places[-1], "room", "loc"))
-            elif s.places and "plcmt" in s.places[-1].classes and not s.to_me:
-                self.add("placeObjOnPlcmt", on=self.canon(s.places[-1], "plcmt"))
-            else:
-                self.add("deliverObjToMe")
-            self.holding = False
-            return True
-        if verb == "place":
-            dest = [p for p in s.places if "plcmt" in p.classes]
-            if not dest:
-                return False
+        frame = getattr(self, f"frame_{verb}", None)
+        return bool(frame and frame(s))
+
+    # -- one frame per verb ------------------------------------------------------------------
+    def frame_go(self, s: _Segment) -> bool:
+        if not s.places:
+            return False
+        self.go(s.places[-1])
+        return True
+
+    def frame_find(self, s: _Segment) -> bool:
+        if not s.things:  # "find Jamie in the bedroom"
+            return self.frame_meet(s)
+        if s.places:
+            self.go(s.places.pop(0))
+        self.add("findObj", **self.thing_arg(s.things[0]))
+        return True
+
+    def frame_take(self, s: _Segment) -> bool:
+        dest = [p for p in s.places if "plcmt" in p.classes]
+        if dest:  # "take the mug from the table to the desk"
             self.add("placeObjOnPlcmt", on=self.canon(dest[-1], "plcmt"))
             self.holding = False
-            return True
-        if verb == "count":
-            return self.count(s)
-        if verb == "tell" and s.to_me and not s.talk and self.clauses and self.clauses[-1]["kind"] in _REPORTS:
+        elif s.to_me:  # "fetch me an apple"
+            self.add("deliverObjToMe")
+            self.holding = False
+        return True
+
+    def frame_deliver(self, s: _Segment) -> bool:
+        if not s.names and any(p.prep in ("to", "into") and "plcmt" not in p.classes for p in s.places):
+            return False  # "bring a banana to the living room": no clause puts a thing in a room
+        if s.names and s.places:
+            self.add("deliverObjToNameAtBeac", name=self.canon(s.names[0], "name"),
+                     room=self.canon(s.places[-1], "room", "loc"))
+        elif s.places and "plcmt" in s.places[-1].classes and not s.to_me:
+            self.add("placeObjOnPlcmt", on=self.canon(s.places[-1], "plcmt"))
+        else:
+            self.add("deliverObjToMe")
+        self.holding = False
+        return True
+
+    def frame_place(self, s: _Segment) -> bool:
+        dest = [p for p in s.places if "plcmt" in p.classes]
+        if not dest:
+            return False
+        self.add("placeObjOnPlcmt", on=self.canon(dest[-1], "plcmt"))
+        self.holding = False
+        return True
+
+    def frame_greet(self, s: _Segment) -> bool:
+        if not (s.names and s.places):
+            return False
+        self.add("greetNameInRm", name=self.canon(s.names[0], "name"), room=self.to_place(s.places[0]))
+        self.person = True
+        return True
+
+    def frame_meet(self, s: _Segment) -> bool:
+        return self.find_person(s)
+
+    def frame_follow(self, s: _Segment) -> bool:
+        if not self.find_person(s):
+            return False
+        if s.places:
+            self.add("followPrsToRoom", to=self.to_place(s.places[-1]))
+        else:
+            self.add("followPrs")
+        return True
+
+    def frame_guide(self, s: _Segment) -> bool:
+        if not self.find_person(s) or not s.places:
+            return False
+        self.add("guidePrsToBeacon", to=self.to_place(s.places[-1]))
+        return True
+
+    def frame_tell(self, s: _Segment) -> bool:
+        if s.to_me and not s.talk and self.clauses and self.clauses[-1]["kind"] in _REPORTS:
             return True  # "... and tell me": counting and describing report back anyway
-        if verb == "tell" and s.to_me and s.info and s.places:  # "tell me the name of the person at ..."
+        if s.to_me and s.info and s.places:  # "tell me the name of the person at the couch"
             self.add("tellPrsInfoInLoc", info=s.info[0].value, **self.place_arg(s.places[-1]))
             return True
-        if verb == "greet":
-            if not (s.names and s.places):
-                return False
-            self.add("greetNameInRm", name=self.canon(s.names[0], "name"), room=self.to_place(s.places[0]))
-            self.person = True
-            return True
-        if verb in ("meet", "find", "follow", "guide", "tell", "answer"):
-            if verb in ("tell", "answer") and not (s.names or s.people or s.places):
-                pass  # talking to the person already found
-            elif not self.find_person(s):
-                return False
-            if verb == "follow":
-                if s.places:
-                    self.add("followPrsToRoom", to=self.to_place(s.places[-1]))
-                else:
-                    self.add("followPrs")
-                return True
-            if verb == "guide":
-                if not s.places:
-                    return False
-                self.add("guidePrsToBeacon", to=self.to_place(s.places[-1]))
-                return True
-            if verb == "tell":
-                if not s.talk:
-                    return False
-                self.add("talkInfo", talk=s.talk[0].value)
-                return True
-            if verb == "answer":
-                if not (self.person or s.question):
-                    return False
-                self.add("answerQuestion", question="question")
-                return True
-            return True
-        return False
+        if (s.names or s.people or s.places) and not self.find_person(s):
+            return False
+        if not s.talk or not (self.person or s.them):
+            return False
+        self.add("talkInfo", talk=s.talk[0].value)
+        return True
+
+    def frame_answer(self, s: _Segment) -> bool:
+        if (s.names or s.people or s.places) and not self.find_person(s):
+            return False
+        if not (self.person or s.question):
+            return False
+        self.add("answerQuestion", question="question")
+        return True
+
+    def frame_count(self, s: _Segment) -> bool:
+        return self.count(s)
 
     def count(self, s: _Segment) -> bool:
         rooms = [p for p in s.places if "room" in p.classes]
