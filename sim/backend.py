@@ -65,10 +65,16 @@ class Oracle:
 
 
 class SimBackend:
-    """One robot in one world inside its own PyBullet client."""
+    """One robot in one world inside its own PyBullet client.
+
+    Options beyond the contract: ``people=False`` leaves the people out, ``egl=False`` forces the
+    TinyRenderer, ``start=(x, y, yaw_deg)`` overrides the world's ``robot_start``, ``echo`` is
+    where speech is printed (None: silent).
+    """
 
     def __init__(self, robot: str = "hsr", world: str | Path | World = DEFAULT_WORLD, seed: int = 0, gui: bool = False,
-                 record: str | Path | None = None, people: bool = True, echo: Any = print, egl: bool = True) -> None:
+                 record: str | Path | None = None, people: bool = True, echo: Any = print, egl: bool = True,
+                 start: tuple[float, float, float] | None = None) -> None:
         from robots import load_robot
 
         self.seed = int(seed)
@@ -83,7 +89,7 @@ class SimBackend:
                 self.pc.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0)
             self.renderer, self.renderer_name = load_renderer(self.pc, prefer_egl=egl)
             self.world = SimWorld.build(self.spec, self.pc, with_people=people)
-            sx, sy, syaw = self.spec.geometry.robot_start
+            sx, sy, syaw = start if start is not None else self.spec.geometry.robot_start  # yaw in degrees
             movable = list(self.world.objects.values())
             out = Path(record) if record else None
             if out is not None:

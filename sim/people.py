@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from sim.worlds.layout import LinkSpec, Part
 from sim.worlds.schema import Person
 
-# Joint indices in the URDF (link i has joint i-1 in PyBullet numbering).
-L_SHOULDER, L_ELBOW, R_SHOULDER, R_ELBOW, L_HIP, L_KNEE, R_HIP, R_KNEE = range(8)
+# Joint indices of the unmerged URDF: joint j moves link j + 1 (joint 0 fixes the torso to the pelvis).
+L_SHOULDER, L_ELBOW, R_SHOULDER, R_ELBOW, L_HIP, L_KNEE, R_HIP, R_KNEE = range(1, 9)
 
 
 @dataclass(frozen=True)
@@ -41,7 +41,8 @@ class Body:
 
     @property
     def torso(self) -> float:
-        return 0.35 * self.h
+        """What is left between the hips and the neck, so the head's top is at ``h``."""
+        return self.h - self.leg - 0.04 - 0.14 - 2 * self.head_r - 0.02
 
     @property
     def upper_arm(self) -> float:
