@@ -326,6 +326,13 @@ def expand(clauses: list[dict], arena: Any = None, grammar: str = "gpsr", start:
 
     The robot starts where the operator gave the command (``operator``) unless told otherwise.
     """
+    return expand_from(clauses, arena, grammar, start)[0]
+
+
+def expand_from(clauses: list[dict], arena: Any = None, grammar: str = "gpsr",
+                start: str | None = None) -> tuple[list[Step], str | None]:
+    """:func:`expand`, and where the robot is at the end (None: wherever a person led it), so
+    that the next command of a multi-command turn starts from there."""
     table = EXPANDERS if grammar == "gpsr" else _cmdgen_table()
     c = Context(place=start if start is not None else OPERATOR, arena=arena)
     for clause in clauses:
@@ -333,7 +340,7 @@ def expand(clauses: list[dict], arena: Any = None, grammar: str = "gpsr", start:
         if fn is None:
             raise KeyError(f"no task expansion for clause kind {clause['kind']!r}")
         fn(c, clause["args"])
-    return c.tasks
+    return c.tasks, c.place
 
 
 def to_tasks(steps: list[Step], origin: str = "") -> list[Task]:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import difflib
 import os
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,7 +23,7 @@ from engine.errors import HomebotError
 from engine.language import fallback, kinds
 from engine.language.arena import Arena, default_arena_path, load_arena
 from engine.language.build import Built, NoPhrase, build
-from engine.language.expand import expand, to_tasks
+from engine.language.expand import expand_from, to_tasks
 from engine.language.lexicon import CLASS_WORDS, words
 from engine.tasks import Task
 
@@ -44,6 +45,8 @@ class Understanding:
     near: list[str] = field(default_factory=list)
     hint: str | None = None
     recognised: list[dict] = field(default_factory=list)
+    commands: int = 1  # several commands in one turn ("Go to ... . Then tell me ...")
+    end_place: str | None = field(default=None, repr=False)
 
     def tasks(self) -> list[Task]:
         return to_tasks(self.steps, origin=self.sentence)
@@ -55,6 +58,8 @@ class Understanding:
                 out["grammar"] = self.grammar
             if self.confidence is not None:
                 out["confidence"] = self.confidence
+            if self.commands > 1:
+                out["commands"] = self.commands
             out["clauses"] = self.clauses
             out["tasks"] = self.steps
             return out
@@ -109,6 +114,16 @@ class FrontEnd:
 
     # -- the hot path ---------------------------------------------------------------------------
     def understand(self, sentence: str) -> Understanding:
+        """Clauses and tasks of one command, or of several in one turn, or a located error."""
+        u, failures = self._grammar(sentence, None)
+        if u is not None:
+            return u
+        several = _split_commands(sentence)
+        if len(several) > 1:
+            return self._several(sentence, several)
+        return self._fallback_or_error(sentence, failures, None)
+
+    def _grammar(self, sentence: str, start: str | None) -> tuple[Understanding | None, list[_Failure]]:
         failures: list[_Failure] = []
         for built in self.parsers:
             try:
@@ -119,15 +134,47 @@ class FrontEnd:
             except UnexpectedInput as exc:
                 failures.append(self._from_lark(sentence, exc, built))
                 continue
-            steps = expand(clauses, self.arena, built.name)
-            return Understanding(sentence, True, "grammar", built.name, clauses, steps)
+            steps, end = expand_from(clauses, self.arena, built.name, start)
+            return Understanding(sentence, True, "grammar", built.name, clauses, steps, end_place=end), failures
+        return None, failures
+
+    def _fallback_or_error(self, sentence: str, failures: list[_Failure], start: str | None) -> Understanding:
         if self.use_fallback:
             result = fallback.understand(sentence, self.arena, self.parsers[0].lexicon)
             if result.ok:
-                result.steps = expand(result.clauses, self.arena)
+                result.steps, result.end_place = expand_from(result.clauses, self.arena, "gpsr", start)
                 return result
             return self._error(sentence, failures, result)
         return self._error(sentence, failures, None)
+
+    def _several(self, sentence: str, parts: list[tuple[str, int]]) -> Understanding:
+        """Commands given together: each parsed on its own, the robot going on from where the
+        previous one left it; the first one that fails is the error, located in the whole line."""
+        done: list[Understanding] = []
+        start: str | None = None
+        for text, offset in parts:
+            u, failures = self._grammar(text, start)
+            if u is None:
+                u = self._fallback_or_error(text, failures, start)
+            if not u.ok:
+                if u.position is not None:
+                    char = u.position["char"] + offset
+                    ws = words(sentence)
+                    index = next((i for i, (_, s) in enumerate(ws) if s >= char), len(ws))
+                    u.position = {**u.position, "char": char, "index": index}
+                    u.error = re.sub(r"at character \d+", f"at character {char}", u.error or "")
+                u.sentence = sentence
+                u.error = f"command {len(done) + 1} of {len(parts)}: {u.error}"
+                return u
+            done.append(u)
+            start = u.end_place
+        methods = {u.method for u in done}
+        grammars = list(dict.fromkeys(u.grammar for u in done if u.grammar))
+        confidences = [u.confidence for u in done if u.confidence is not None]
+        return Understanding(
+            sentence, True, "grammar" if methods == {"grammar"} else "fallback",
+            "+".join(grammars) or None, [c for u in done for c in u.clauses], [s for u in done for s in u.steps],
+            confidence=min(confidences) if confidences else None, commands=len(done), end_place=start)
 
     def tasks_for(self, sentence: str) -> list[Task]:
         """Tasks of ``sentence`` or :class:`CommandNotUnderstood` with position and hint."""
@@ -235,6 +282,19 @@ class FrontEnd:
             heard = ", ".join(f"{r['text']} ({r['as']})" for r in fb.recognised)
             result.hint = (result.hint + "; " if result.hint else "") + f"recognised: {heard}"
         return result
+
+
+_BOUNDARY = re.compile(r"(?<=[.!?;])\s+(?=\S)")
+
+
+def _split_commands(sentence: str) -> list[tuple[str, int]]:
+    """Sentences of one line with their character offsets ("Do this. Then do that?")."""
+    parts, last = [], 0
+    for m in _BOUNDARY.finditer(sentence):
+        parts.append((sentence[last:m.start()], last))
+        last = m.end()
+    parts.append((sentence[last:], last))
+    return [(p, o) for p, o in parts if p.strip(" .!?;")]
 
 
 _CACHE: dict[tuple[str, float], FrontEnd] = {}

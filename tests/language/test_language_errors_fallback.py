@@ -150,3 +150,25 @@ def test_bring_the_apple_to_morgan_searches_where_apples_are(apartment):
     u = apartment.understand("Bring the apple to Morgan in the office")
     assert u.clauses[0] == {"kind": "goToLoc", "args": {"location": "coffee table"}}  # the fruits' place
     assert u.clauses[-1] == {"kind": "deliverObjToNameAtBeac", "args": {"name": "Morgan", "room": "office"}}
+
+
+def test_several_commands_in_one_turn(apartment, golden):
+    """The 2026 GPSR lets the robot take its three commands at once."""
+    line = ("Go to the kitchen then find a cup and take it and bring it to me. "
+            "Tell me how many snacks there are on the desk. Follow Alex")
+    u = apartment.understand(line)
+    assert u.ok and u.commands == 3 and u.method == "grammar" and u.grammar == "gpsr+gpsrcmdgen"
+    assert [c["kind"] for c in u.clauses] == [
+        "goToLoc", "findObj", "takeObj", "deliverObjToMe", "countObjOnPlcmt", "followNameIncomplete"]
+    # the second command starts where the first left the robot (at the operator): no detour
+    assert [s["kind"] for s in u.steps][4:7] == ["give", "navigate", "count"]
+    golden("language/several_commands.json", u.as_json())
+
+
+def test_the_failing_command_of_several_is_located_in_the_whole_line(apartment):
+    line = "Go to the kitchen then find a cup and take it and bring it to me. Tell me how many snacks there are on the dsk"
+    u = apartment.understand(line)
+    assert not u.ok
+    assert u.error == "command 2 of 2: unexpected word 'dsk' at character 107"
+    assert u.position == {"char": 107, "word": "dsk", "index": 26}  # index counts the "." token too
+    assert line[107:110] == "dsk" and u.near == ["desk"]
