@@ -55,6 +55,36 @@ def frame_times(egl: bool, n: int = 30) -> dict:
     return {"renderer": name, "frame_ms_median": round(1000 * statistics.median(times), 1), "frame_ms_max": round(1000 * max(times), 1)}
 
 
+def reference_frame_ms(n: int = 20) -> dict:
+    """PyBullet alone, plane + R2D2, 640x480 through EGL: the machine's baseline under its load."""
+    import pkgutil
+
+    import pybullet as pb
+    import pybullet_data
+    from pybullet_utils.bullet_client import BulletClient
+
+    from sim.world import quiet_stdout
+
+    with quiet_stdout():
+        pc = BulletClient(pb.DIRECT)
+        egl = pkgutil.get_loader("eglRenderer")
+        ok = egl is not None and pc.loadPlugin(egl.get_filename(), "_eglRendererPlugin") >= 0
+        pc.setAdditionalSearchPath(pybullet_data.getDataPath())
+        pc.loadURDF("plane.urdf")
+        pc.loadURDF("r2d2.urdf", [0, 0, 0.5])
+        view = pb.computeViewMatrix([2, 2, 1], [0, 0, 0.5], [0, 0, 1])
+        proj = pb.computeProjectionMatrixFOV(45, 4 / 3, 0.1, 10)
+        renderer = pb.ER_BULLET_HARDWARE_OPENGL if ok else pb.ER_TINY_RENDERER
+        pc.getCameraImage(640, 480, view, proj, renderer=renderer)
+        times = []
+        for _ in range(n):
+            t0 = time.perf_counter()
+            pc.getCameraImage(640, 480, view, proj, renderer=renderer, flags=pb.ER_NO_SEGMENTATION_MASK)
+            times.append(time.perf_counter() - t0)
+        pc.disconnect()
+    return {"reference": "plane+r2d2 640x480", "renderer": "egl" if ok else "tiny", "frame_ms_median": round(1000 * statistics.median(times), 1)}
+
+
 def lidar_and_physics(n: int = 200) -> dict:
     from sim.backend import SimBackend
 
@@ -81,9 +111,11 @@ def main() -> int:
     ap.add_argument("--json", action="store_true", help="one JSON object per line")
     args = ap.parse_args()
     rows = [{"cpus": os.cpu_count(), "load_avg": round(os.getloadavg()[0], 2)}]
-    for robot in ("hsr", "msr1"):
-        rows.append(smoke_rtf(robot, args.world, camera=False))
-    rows.append(smoke_rtf("hsr", args.world, camera=True))
+    for robot in ("hsr", "msr1"):  # the smoke mission's poses are the apartment's hallway
+        rows.append({"world": args.world, **smoke_rtf(robot, args.world, camera=False)})
+    rows.append({"world": args.world, **smoke_rtf("hsr", args.world, camera=True)})
+    rows.append({"load_avg_after": round(os.getloadavg()[0], 2)})
+    rows.append(reference_frame_ms())
     rows.append(frame_times(egl=True))
     rows.append(frame_times(egl=False, n=10))
     rows.append(lidar_and_physics())
