@@ -500,3 +500,15 @@ def test_eindhoven_examples_parse(eindhoven, sentence):
 
 def test_eindhoven_golden(eindhoven, golden):
     golden("language/eindhoven2024.json", {s: eindhoven.understand(s).as_json() for s in EINDHOVEN})
+
+
+@pytest.mark.parametrize("grammar", ["gpsr", "gpsrcmdgen"])
+def test_every_grammar_alias_is_a_clause_kind_and_back(grammar):
+    import re
+
+    from engine.language import kinds
+    from engine.language.build import grammar_text
+
+    aliases = set(re.findall(r"->\s*([a-z_]+)", grammar_text(grammar)))
+    assert {kinds.camel(a) for a in aliases} == set(kinds.GRAMMARS[grammar])
+    assert all(kinds.snake(kinds.camel(a)) == a for a in aliases)
