@@ -509,6 +509,7 @@ def test_every_grammar_alias_is_a_clause_kind_and_back(grammar):
     from engine.language import kinds
     from engine.language.build import grammar_text
 
-    aliases = set(re.findall(r"->\s*([a-z_]+)", grammar_text(grammar)))
+    text = re.sub(r"//[^\n]*", "", grammar_text(grammar))
+    aliases = set(re.findall(r"->\s*([a-z_]+)", text))
     assert {kinds.camel(a) for a in aliases} == set(kinds.GRAMMARS[grammar])
     assert all(kinds.snake(kinds.camel(a)) == a for a in aliases)
