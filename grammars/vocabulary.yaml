@@ -34,7 +34,7 @@ gpsr:            # RoboCupAtHome/CommandGenerator, 2024-2026
          your teams name, your teams country, your teams affiliation, the day of the week,
          the day of the month]
   question: [question, quiz]
-  color: [blue, yellow, black, white, red, orange, gray]
+  color: [blue, yellow, black, white, red, orange, gray, grey]  # grey: Incheon spells its objects so
   clothe: [t shirt, shirt, blouse, sweater, coat, jacket]
   clothes_plur: [t shirts, shirts, blouses, sweaters, coats, jackets]
 
@@ -66,7 +66,7 @@ gpsrcmdgen:      # kyordhel/GPSRCmdGen, 2016-2019 (the 2018 Montreal competition
             rising right arm]
   pers_info: [name, gender, pose]
   comparative: [biggest, largest, smallest, heaviest, lightest, thinnest]
-  three: [three]
+  three: [three, "3"]
   pron_obj: [it]
   pron_pers: [him, her, them]
   abspos: [left most, right most, leftmost, rightmost]
