@@ -87,6 +87,7 @@ class Session:
         self.backend: Any = None
         self.thread: threading.Thread | None = None
         self.enqueued_at = 0  # runner tick of the last append; the queue applies it a tick later
+        self._reported = 0  # task records already announced
 
     # -- the queue ----------------------------------------------------------------------------
     def missing_machines(self, kinds: list[str]) -> list[str]:
@@ -101,9 +102,18 @@ class Session:
 
         self.backend = backend_factory(self.backend_name)(robot=self.robot, world=self.world, seed=0)
         self.queue = TaskQueue(task_factory(self.tasks_dir), keep_alive=True, policy="skip")
-        self.runner = Runner(self.queue, backend=self.backend, realtime=True)
+        self.runner = Runner(self.queue, backend=self.backend, realtime=True, hooks=[self._report])
         self.thread = threading.Thread(target=self._run, name="homebot-queue", daemon=True)
         self.thread.start()
+
+    def _report(self, info: Any) -> None:
+        """Runner hook (queue thread): say when a task ends, with the robot's clock."""
+        records = info.queue.snapshot().records
+        for rec in records[self._reported:]:
+            mark = "ok" if rec.succeeded else "!!"
+            note = f" ({rec.note})" if rec.note else ""
+            self.out.print(f"[{mark}] t={info.t:.1f}s {rec.task.brief()} ended {rec.outcome}{note}", markup=False)
+        self._reported = len(records)
 
     def _run(self) -> None:
         try:

@@ -109,6 +109,7 @@ def test_repl_runs_the_queue_on_the_dry_backend(tmp_path):
     assert proc.returncode == 0, proc.stderr
     assert "queued 5 tasks on the dry backend" in out
     assert out.count("-> succeeded") == 5
+    assert out.count("[ok] t=") == 5  # each task's end is announced as it happens
     assert "done     give(object=cup, to=operator)  -> succeeded" in out
     # count and say have no machine here: said plainly, nothing queued
     assert "not queued: no task machine for count, say" in out
