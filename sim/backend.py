@@ -30,6 +30,13 @@ from sim.worlds import DEFAULT_WORLD
 from sim.worlds.loader import World, load_world
 
 
+def _say_to_stderr(line: str) -> None:
+    """Speech goes to stderr: stdout belongs to the run's live view or its JSON Lines."""
+    import sys
+
+    print(line, file=sys.stderr)
+
+
 class Oracle:
     """Ground truth, by name, for tests, benchmarks and skills that say they cheat."""
 
@@ -72,7 +79,7 @@ class SimBackend:
     """
 
     def __init__(self, robot: str = "hsr", world: str | Path | World = DEFAULT_WORLD, seed: int = 0, gui: bool = False,
-                 record: str | Path | None = None, people: bool = True, echo: Any = print, egl: bool = True,
+                 record: str | Path | None = None, people: bool = True, echo: Any = _say_to_stderr, egl: bool = True,
                  start: tuple[float, float, float] | None = None) -> None:
         from robots import load_robot
 
@@ -87,6 +94,10 @@ class SimBackend:
             if gui:
                 self.pc.configureDebugVisualizer(pb.COV_ENABLE_GUI, 0)
             self.renderer, self.renderer_name = load_renderer(self.pc, prefer_egl=egl)
+            if self.renderer_name == "egl":  # the plugin prints its GL vendor at the first frame
+                view = pb.computeViewMatrix((0, 0, 1), (1, 0, 1), (0, 0, 1))
+                proj = pb.computeProjectionMatrixFOV(60, 1.0, 0.1, 10)
+                self.pc.getCameraImage(16, 16, view, proj, renderer=self.renderer, flags=pb.ER_NO_SEGMENTATION_MASK)
             self.world = SimWorld.build(self.spec, self.pc, with_people=people)
             sx, sy, syaw = start if start is not None else self.spec.geometry.robot_start  # yaw in degrees
             movable = list(self.world.objects.values())

@@ -160,16 +160,17 @@ class LookAt(_HandleSkill):
         # Try a few palm positions near the current one; keep the first the IK reaches.
         for dz in (0.0, -0.05, 0.05, -0.1):
             pos = T_ee[:3, 3] + np.array([0.0, 0.0, dz])
-            z = target - (pos + T_ee[:3, :3] @ ee_T_cam[:3, 3])
-            if np.linalg.norm(z) < 1e-6:
-                continue
-            z /= np.linalg.norm(z)
-            up = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.95 else np.array([1.0, 0.0, 0.0])
-            x = np.cross(-up, z)
-            x /= np.linalg.norm(x)
-            y = np.cross(z, x)
-            R_cam = np.column_stack([x, y, z])
-            R_ee = R_cam @ ee_T_cam[:3, :3].T
+            R_ee = T_ee[:3, :3]
+            for _ in range(4):  # the camera sits off the tool axis: re-aim from where it will be
+                z = target - (pos + R_ee @ ee_T_cam[:3, 3])
+                if np.linalg.norm(z) < 1e-6:
+                    break
+                z /= np.linalg.norm(z)
+                up = np.array([0.0, 0.0, 1.0]) if abs(z[2]) < 0.95 else np.array([1.0, 0.0, 0.0])
+                x = np.cross(-up, z)
+                x /= np.linalg.norm(x)
+                R_cam = np.column_stack([x, np.cross(z, x), z])
+                R_ee = R_cam @ ee_T_cam[:3, :3].T
             T = np.eye(4)
             T[:3, :3] = R_ee
             T[:3, 3] = pos

@@ -57,8 +57,17 @@ def test_hand_reaches_ik_target_within_1cm(make_backend, robot: str) -> None:
     T = arm.get_end_effector_pose()
     target = T.copy()
     target[:3, 3] += (0.2, 0.0, -0.2)
-    h = run(b, arm.move_end_effector_pose(target))
+    h = arm.move_end_effector_pose(target)
+    limits = b.robot.description.velocity_limits
+    fastest = {n: 0.0 for n in arm.joint_names}
+    while not h.done:
+        before = dict(arm.joint_positions)
+        b.step(0.05)
+        for n in fastest:
+            fastest[n] = max(fastest[n], abs(arm.joint_positions[n] - before[n]) / 0.05)
     assert h.succeeded, h.error
+    for n, v in fastest.items():  # the trajectory keeps every joint under its speed limit
+        assert v <= limits[n] * 1.1, (n, v, limits[n])
     reached = arm.get_end_effector_pose()  # read back from the physics link state
     assert np.linalg.norm(reached[:3, 3] - target[:3, 3]) < 0.01
     # the same pose through the description's FK of the measured joints
