@@ -208,7 +208,8 @@ class FrontEnd:
                 else:
                     out.append(CLASS_WORDS.get(klass, klass))
         if verbs:
-            out.insert(0, "a verb (" + "/".join(sorted(verbs)) + ")")
+            shown = sorted(verbs)
+            out.insert(0, "a verb (" + "/".join(shown[:10]) + ("/..." if len(shown) > 10 else "") + ")")
         keywords = lex.keyword_terminals
         out.extend(repr(keywords[t]) for t in sorted(f.expected) if t in keywords)
         if "$END" in f.expected:
