@@ -30,12 +30,12 @@ import robots
 from robots.kinematics import pose_error
 
 
-def _best_of(fn, repeats: int = 3) -> float:
+def _best_of(fn, repeats: int = 3, clock=time.perf_counter) -> float:
     best = float("inf")
     for _ in range(repeats):
-        t = time.perf_counter()
+        t = clock()
         fn()
-        best = min(best, time.perf_counter() - t)
+        best = min(best, clock() - t)
     return best
 
 
@@ -46,6 +46,9 @@ def analytic(name: str, n: int, batch: int, rng: np.random.Generator) -> dict:
     singles = list(T[:n])
     t_single = _best_of(lambda: [k.ik(x) for x in singles]) / n
     t_batch = _best_of(lambda: k.ik_batch(T[:batch]))
+    # CPU time of this process: what a solve costs when other processes share the cores
+    cpu_single = _best_of(lambda: [k.ik(x) for x in singles], clock=time.process_time) / n
+    cpu_batch = _best_of(lambda: k.ik_batch(T[:batch]), clock=time.process_time)
     q, ok = k.ik_batch(T[:batch])
     dp, dr = pose_error(k.fk_batch(q[ok]), T[:batch][ok])
     sols = [k.ik(x) for x in singles]
@@ -53,6 +56,8 @@ def analytic(name: str, n: int, batch: int, rng: np.random.Generator) -> dict:
     return {
         "single_us": t_single * 1e6,
         "batch_per_s": batch / t_batch,
+        "cpu_single_us": cpu_single * 1e6,
+        "cpu_batch_per_s": batch / max(cpu_batch, 1e-9),
         "batch_ok": float(ok.mean()),
         "max_pos_err": float(dp.max()),
         "max_rot_err": float(dr.max()),
@@ -127,8 +132,10 @@ def main() -> None:
         rng = np.random.default_rng(args.seed)
         a = analytic(name, args.n, args.batch, rng)
         print(f"== {name}: analytic IK (all branches, limits, sorted by seed distance)")
-        print(f"   single solve        {a['single_us']:8.2f} us   (target <= 20)   mean {a['mean_solutions']:.2f} solutions")
-        print(f"   batch               {a['batch_per_s']:12,.0f} solves/s   (target >= 500,000), ok {a['batch_ok']:.4f}")
+        print(f"   single solve        {a['single_us']:8.2f} us wall, {a['cpu_single_us']:.2f} us CPU   (target <= 20)"
+              f"   mean {a['mean_solutions']:.2f} solutions")
+        print(f"   batch               {a['batch_per_s']:12,.0f} solves/s wall, {a['cpu_batch_per_s']:,.0f} CPU"
+              f"   (target >= 500,000), ok {a['batch_ok']:.4f}")
         print(f"   max error           position {a['max_pos_err']:.2e} m, rotation {a['max_rot_err']:.2e} "
               f"(single: {a['max_err_single']:.2e})   (target <= 1e-9)")
         for label, iters, thr in (("default (20 it, 1e-4)", 20, 1e-4), ("tuned (200 it, 1e-12)", 200, 1e-12)):
