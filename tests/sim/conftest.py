@@ -2,10 +2,6 @@
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
-
-import numpy as np
 import pytest
 
 from sim.backend import SimBackend
@@ -32,30 +28,3 @@ def lab_hsr():
     b = SimBackend("hsr", world="lab", echo=None)
     yield b
     b.close()
-
-
-def run(backend: SimBackend, handle, limit: float = 30.0):  # type: ignore[no-untyped-def]
-    """Tick at 20 Hz until ``handle`` is done or ``limit`` simulated seconds pass; return it."""
-    for _ in range(int(limit / 0.05)):
-        if handle.done:
-            break
-        backend.step(0.05)
-    return handle
-
-
-def settle(backend: SimBackend, seconds: float = 0.5) -> None:
-    for _ in range(int(seconds / 0.05)):
-        backend.step(0.05)
-
-
-@pytest.fixture
-def ticks() -> Callable:
-    return run
-
-
-def yaw_error(a: float, b: float) -> float:
-    return abs((a - b + math.pi) % (2 * math.pi) - math.pi)
-
-
-def link_pos(robot, name: str) -> np.ndarray:  # type: ignore[no-untyped-def]
-    return robot.frame_pose(name)[:3, 3]

@@ -8,7 +8,7 @@ import numpy as np
 import pybullet as pb
 import pytest
 
-from conftest import link_pos, run, settle
+from simtools import link_pos, run, settle
 
 
 def _grasp_can(b):  # type: ignore[no-untyped-def]

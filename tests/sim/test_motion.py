@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import link_pos, run, yaw_error
+from simtools import link_pos, run, yaw_error
 
 
 @pytest.mark.parametrize("robot", ["hsr", "msr1"])

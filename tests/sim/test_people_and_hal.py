@@ -15,7 +15,7 @@ from sim.urdfgen import write_urdf
 from sim.world import quiet_stdout
 from sim.worlds.schema import Person
 
-from conftest import run
+from simtools import run
 
 
 def _aabb(tmp_path, gesture: str) -> tuple[np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]

@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pybullet as pb
 
-from conftest import run
+from simtools import run
 
 
 def test_head_camera_has_the_xtion_intrinsics(lab_hsr) -> None:
