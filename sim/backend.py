@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import contextlib
 import math
+import os
 from pathlib import Path
 from typing import Any
 
@@ -89,6 +90,9 @@ class SimBackend:
         description = load_robot(robot)
         self.spec = world if isinstance(world, World) else load_world(world, seed=self.seed)
         self.world_path: Path | None = self.spec.path
+        if gui and not (os.environ.get("DISPLAY") or os.environ.get("WAYLAND_DISPLAY")) and os.name == "posix":
+            raise HomebotError("--gui needs a display, and this session has none (DISPLAY is not set)",
+                               hint="run without --gui (headless), or use --record DIR to get a video of the run")
         with quiet_stdout():
             self.pc = BulletClient(connection_mode=pb.GUI if gui else pb.DIRECT)
             if gui:
