@@ -1,4 +1,4 @@
-"""Speed of the simulated home (run by hand: ``python benchmarks/sim_speed.py``; never a test).
+"""Speed of the simulated home: smoke-mission real-time factor, RGB-D frame time per renderer, lidar scan.
 
 Measures, on this machine:
 * the real-time factor (simulated seconds per wall second) of ``missions/smoke.yaml`` on the sim

@@ -148,12 +148,17 @@ class SimBackend:
 
     # -- recording -------------------------------------------------------------------------
     def third_person_view(self, width: int = 640, height: int = 480) -> np.ndarray:
-        """An RGB image from 2.5 m behind and 1.8 m above the robot, looking at it."""
+        """An RGB image from up to 2.5 m behind and 1.9 m above the robot, looking at it; pulled in
+        front of a wall that would stand between the camera and the robot."""
         from robots.hal import CameraIntrinsics
 
         p = self.robot.base.pose
-        eye = np.array([p.x - 2.5 * math.cos(p.yaw), p.y - 2.5 * math.sin(p.yaw), 1.8])
+        eye = np.array([p.x - 2.5 * math.cos(p.yaw), p.y - 2.5 * math.sin(p.yaw), 1.9])
         target = np.array([p.x, p.y, 0.7])
+        head = np.array([p.x, p.y, 1.9])
+        hit = self.pc.rayTest(head.tolist(), eye.tolist())[0]
+        if hit[0] >= 0 and hit[0] != self.robot.body:
+            eye = head + max(hit[2] - 0.08, 0.1) * (eye - head)
         z = (target - eye) / np.linalg.norm(target - eye)
         x = np.cross(z, [0, 0, 1.0])
         x /= np.linalg.norm(x)
