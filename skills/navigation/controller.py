@@ -45,8 +45,8 @@ def _wrap(a: float) -> float:
 @dataclass
 class FollowerConfig:
     lookahead: float = 0.35
-    d0: float = 0.6  # potential field influence beyond the body (m)
-    k_rep: float = 0.1
+    d0: float = 0.45  # potential field influence beyond the body (m)
+    k_rep: float = 0.02
     unmapped: float = 0.12  # a point farther than this from the map's obstacles is "new"
     margin: float = 0.05  # safety margin beyond the footprint (m)
     goal_tolerance: float = 0.02
@@ -132,7 +132,7 @@ class PathFollower:
                     if np.hypot(*vel) > 1.5:  # a bad match, not a person
                         vel = np.zeros(2)
             tracks.append((c, vel, rad))
-        # Keep unmatched tracks alive for a second (a person in the blind spot behind the base).
+        # Keep unmatched tracks alive for two seconds (a person in the blind spot behind the base).
         for c, vel, rad, seen in self._tracks_age(now):
             if all(float(np.hypot(*(c - t[0]))) > 0.6 for t in tracks):
                 tracks.append((c + vel * dt, vel, rad))
@@ -141,16 +141,16 @@ class PathFollower:
         return tracks
 
     def _tracks_age(self, now: float):
-        """Previous tracks with the time each was last seen; forget those older than 1 s."""
+        """Previous tracks with the time each was last seen; forget those older than 2 s."""
         out = []
         for i, (c, vel, rad) in enumerate(self._tracks):
             seen = self._ages.get(i, now)
-            if now - seen <= 1.0:
+            if now - seen <= 2.0:
                 out.append((c, vel, rad, seen))
         self._ages = {}
         return out
 
-    def _avoid(self, here: np.ndarray, desired: np.ndarray, tracks, static: np.ndarray) -> np.ndarray:
+    def _avoid(self, here: np.ndarray, desired: np.ndarray, tracks, static: np.ndarray, horizon: float) -> np.ndarray:
         """The candidate twist nearest ``desired`` that keeps clear of the tracked obstacles (over
         ``horizon``) and of every lidar point (over one second, as if they stood still)."""
         if not tracks:
@@ -171,7 +171,7 @@ class PathFollower:
             p = here - c  # relative position; relative velocity per candidate
             rv = cands - vel
             a = np.sum(rv * rv, axis=1)
-            t = np.clip(-(rv @ p) / np.maximum(a, 1e-9), 0.0, self.cfg.horizon)
+            t = np.clip(-(rv @ p) / np.maximum(a, 1e-9), 0.0, horizon)
             closest = np.hypot(p[0] + rv[:, 0] * t, p[1] + rv[:, 1] * t) - rad - self.lim.radius
             current = float(np.hypot(*p)) - rad - self.lim.radius
             # a candidate that does not close in on the obstacle is judged by its current gap + 1
@@ -246,6 +246,7 @@ class PathFollower:
             speed = max(float(vprof[st.index]), float(vprof[min(st.index + 1, len(s) - 1)]), 0.05)
             speed = min(speed, math.sqrt(2 * lim.max_linear_acceleration * 0.5 * dist_goal) + 0.02)
         desired = direction * speed
+        self.debug = {"track": desired.copy()}
         # 2. potential field from unmapped obstacles
         pts = self._unmapped(np.asarray(obstacles, dtype=float).reshape(-1, 2))
         if pts.size:
@@ -261,6 +262,12 @@ class PathFollower:
                 along = float(push @ direction)
                 if along < 0:
                     push = push - 0.8 * along * direction
+                # Near the goal the push fades out: the approach pose is in front of furniture
+                # by design, and pushing away from it would never let the base arrive.
+                push *= min(1.0, dist_goal / 0.5)
+                n_push = float(np.hypot(*push))
+                if n_push > 0.8 * lim.max_linear_speed:
+                    push *= 0.8 * lim.max_linear_speed / n_push
                 desired = desired + push
         self._here = here
         tracks = self._track(pts, now)
@@ -270,7 +277,13 @@ class PathFollower:
             idx = self._walls.query_ball_point(here, 1.0)
             if idx:
                 near = np.vstack([near, self._walls.data[idx]])
-        desired = self._avoid(here, desired, tracks, near)
+        # Only moving tracks go into the velocity-obstacle test (standing clutter is the static
+        # check's and the brake's business), over no longer than it takes to reach the goal.
+        moving_tracks = [t for t in tracks if float(np.hypot(*t[1])) > 0.1]
+        horizon = min(cfg.horizon, dist_goal / max(float(np.hypot(*desired)), 0.05) + 0.5)
+        if dist_goal > 0.1:  # the last centimetres onto the goal are the brake's business alone
+            desired = self._avoid(here, desired, moving_tracks, near, horizon)
+        self.debug["avoid"] = desired.copy()
         # 4. safety: brake only if a collision is otherwise certain
         allpts = np.asarray(obstacles, dtype=float).reshape(-1, 2)
         sp = float(np.hypot(*desired))
@@ -279,13 +292,20 @@ class PathFollower:
             rel = allpts - here
             fwd = rel @ u
             lat = np.abs(rel @ np.array([-u[1], u[0]]))
-            inpath = (fwd > 0) & (lat < lim.radius + cfg.margin)
+            body = lim.radius + 0.01  # the footprint as it sweeps along u (1 cm of slack)
+            inpath = (fwd > 0) & (lat < body)
             if inpath.any():
-                gap = float(np.min(fwd[inpath] - np.sqrt(np.maximum((lim.radius + cfg.margin) ** 2 - lat[inpath] ** 2, 0))))
-                vmax_safe = math.sqrt(2 * lim.max_linear_acceleration * max(gap - cfg.margin, 0.0))
+                reach = fwd[inpath] - np.sqrt(np.maximum(body**2 - lat[inpath] ** 2, 0))
+                k = int(np.argmin(reach))
+                gap = float(reach[k])
+                # the base may drive up to the goal if the goal is nearer than the contact
+                room = gap - 0.02 if gap < dist_goal + 0.02 else math.inf
+                vmax_safe = math.sqrt(2 * lim.max_linear_acceleration * max(room, 0.0)) if math.isfinite(room) else math.inf
+                self.debug["brake_point"] = (allpts[inpath][k].round(3).tolist(), round(gap, 3))
                 if sp > vmax_safe:
                     desired = u * vmax_safe
                     sp = vmax_safe
+        self.debug["brake"] = desired.copy()
         if sp > lim.max_linear_speed:
             desired *= lim.max_linear_speed / sp
         # 5. acceleration limit
@@ -298,7 +318,14 @@ class PathFollower:
         # yaw: along the path while far (the laser looks ahead, also while swerving), the goal's
         # yaw near the end
         moving = float(np.hypot(*self.v))
-        if dist_goal > 0.8:
+        movers = [(float(np.hypot(*(c - here))), c) for c, v, _ in tracks if float(np.hypot(*v)) > 0.15]
+        movers = [m for m in movers if m[0] < 2.5]
+        if movers and dist_goal > 0.5:
+            # keep a moving person in the laser's view (it is blind behind the base): a holonomic
+            # base can face them while it drives on
+            c = min(movers, key=lambda m: m[0])[1]
+            yaw_target = math.atan2(c[1] - y, c[0] - x)
+        elif dist_goal > 0.8:
             j = min(len(s) - 1, st.index + 8)
             tangent = xy[j] - xy[max(0, j - 8)] if j > 0 else self.goal - here
             yaw_target = math.atan2(tangent[1], tangent[0]) if np.hypot(*tangent) > 1e-6 else yaw

@@ -1,1 +1,185 @@
-"""Navigation skills (filled in below as the controller lands)."""
+"""Navigation skills: ``navigate`` (to a named location or a pose) and ``go_to_room``.
+
+Both are tick-driven wrappers around :class:`skills.navigation.navigator.Navigator`: the first
+tick plans, every tick localises (MCL by default; ``localisation: exact`` takes the base's pose,
+the named option for tests of other parts), follows the path and commands the base; halting stops
+the base. The map is a ROS ``map_server`` file: the ``map`` parameter, else the environment
+variable ``HOMEBOT_MAP``, else ``~/.cache/homebot/maps/<world>.yaml`` (what ``homebot map build
+--world <world> --out ...`` writes). Locations and rooms come from the world file the backend
+loaded (``ctx.world_path``): each location's explicit approach pose, each room's rectangle.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from collections import OrderedDict
+from pathlib import Path
+from typing import Literal
+
+import numpy as np
+from pydantic import BaseModel, ConfigDict, Field, model_validator
+
+from engine.errors import HomebotError
+from engine.skill import FAILED, HALTED, RUNNING, SUCCEEDED, Skill
+from skills.navigation.navigator import Navigator
+
+OUTCOMES = (SUCCEEDED, "no_valid_path", "goal_occupied", "timeout", "localisation_lost", "blocked", FAILED)
+_PLANNERS: OrderedDict = OrderedDict()
+
+
+def default_map_path(world_path: Path | None) -> Path | None:
+    env = os.environ.get("HOMEBOT_MAP")
+    if env:
+        return Path(env)
+    if world_path is None:
+        return None
+    return Path.home() / ".cache" / "homebot" / "maps" / f"{Path(world_path).stem}.yaml"
+
+
+def _planner_for(map_path: Path, radius: float, vmax: float, amax: float, mode: str):
+    """Planners are cached per map file version: their precomputation outlives one skill run."""
+    from skills.navigation.mapio import load_map
+    from skills.navigation.planner import NavPlanner
+
+    key = (str(map_path.resolve()), map_path.stat().st_mtime, radius, vmax, amax, mode)
+    if key in _PLANNERS:
+        _PLANNERS.move_to_end(key)
+        return _PLANNERS[key]
+    grid = load_map(map_path)
+    planner = NavPlanner(grid, radius, vmax, amax, mode=mode)
+    _PLANNERS[key] = (grid, planner)
+    while len(_PLANNERS) > 4:
+        _PLANNERS.popitem(last=False)
+    return grid, planner
+
+
+class _NavParams(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+    localisation: Literal["mcl", "exact"] = Field("mcl", description="mcl: particle filter on the lidar; exact: the base's pose")
+    mode: Literal["visibility", "exact"] = Field("visibility", description="planner mode")
+    timeout: float = Field(180.0, gt=0, description="seconds of runner time before giving up")
+    map: str | None = Field(None, description="map .yaml (ROS map_server); default: HOMEBOT_MAP or the world's cached map")
+    seed: int = Field(0, description="seed of the particle filter")
+
+
+class NavigateParams(_NavParams):
+    to: str | None = Field(None, description="a location name of the world (its approach pose)")
+    pose: list[float] | None = Field(None, min_length=3, max_length=3, description="[x, y, yaw_deg] in the map frame")
+
+    @model_validator(mode="after")
+    def _one_goal(self) -> "NavigateParams":
+        if (self.to is None) == (self.pose is None):
+            raise ValueError("give exactly one of 'to' (a location) or 'pose' ([x, y, yaw_deg])")
+        return self
+
+
+class _NavSkill(Skill):
+    outcomes = OUTCOMES
+    success_outcomes = (SUCCEEDED,)
+    requires = ("base", "lidar")
+    outputs = {"navigation.pose": list}
+
+    def initialise(self) -> None:
+        self._nav: Navigator | None = None
+        self._started = False
+        self._failed: str | None = None
+        robot = self.ctx.robot
+        try:
+            if robot is None:
+                raise HomebotError("navigation needs a robot", hint="run on the sim backend")
+            for part in self.requires:
+                if not robot.has(part):
+                    robot.part(part)  # raises NotAvailable with the robot's reason
+            from skills.navigation.limits import BaseLimits
+
+            limits = BaseLimits.for_robot(robot.name if isinstance(getattr(robot, "name", None), str) else "hsr")
+            world = getattr(self.ctx, "world_path", None)
+            map_path = Path(self.params.map) if self.params.map else default_map_path(world)
+            if map_path is None or not map_path.is_file():
+                raise HomebotError(f"no map for navigation (looked for {map_path})",
+                                   hint=f"build one: homebot map build --world {Path(world).stem if world else 'NAME'} "
+                                        f"--out {map_path or 'FILE.yaml'}", reference="nav-no-map")
+            grid, planner = _planner_for(map_path, limits.radius + 0.02, limits.max_linear_speed,
+                                         limits.max_linear_acceleration, self.params.mode)
+            self._goal = self.goal(world, grid, planner)
+            self._nav = Navigator(robot, grid, limits, localisation=self.params.localisation, seed=self.params.seed,
+                                  planner=planner, timeout=self.params.timeout)
+        except HomebotError as exc:
+            self._failed = exc.render()
+
+    def goal(self, world, grid, planner) -> tuple[float, float, float]:
+        raise NotImplementedError
+
+    def update(self) -> str:
+        if self._failed is not None:
+            self.outcome_msg = self._failed
+            self.ctx.log(f"navigation: {self._failed}")
+            return FAILED
+        now = self.ctx.clock.now()
+        nav = self._nav
+        assert nav is not None
+        out = nav.start(self._goal, now) if not self._started else nav.tick(now)
+        self._started = True
+        if out != RUNNING:
+            self.outcome_msg = nav.stats.message
+            if nav.stats.message:
+                self.ctx.log(f"navigation {out}: {nav.stats.message}")
+            x, y, yaw = nav.localise() if nav.localisation == "exact" else (
+                nav.mcl.estimate().x, nav.mcl.estimate().y, nav.mcl.estimate().yaw) if nav.mcl else (0.0, 0.0, 0.0)
+            self.write("navigation.pose", [x, y, math.degrees(yaw)])
+        return out
+
+    def terminate(self, outcome: str) -> None:
+        if outcome == HALTED and self._nav is not None:
+            self._nav.halt()
+
+
+class Navigate(_NavSkill):
+    """Drive to a named location's approach pose (in front of the furniture, facing it) or to a pose."""
+
+    name = "navigate"
+    Params = NavigateParams
+
+    def goal(self, world, grid, planner) -> tuple[float, float, float]:
+        if self.params.pose is not None:
+            x, y, yaw = self.params.pose
+            return float(x), float(y), math.radians(float(yaw))
+        if world is None:
+            raise HomebotError(f"cannot find location {self.params.to!r}: the backend loaded no world",
+                               hint="give pose: [x, y, yaw_deg] instead, or run on the sim backend")
+        from skills.navigation.world_data import places
+
+        return places(world).approach(self.params.to)
+
+
+class GoToRoomParams(_NavParams):
+    room: str = Field(description="a room of the world")
+
+
+class GoToRoom(_NavSkill):
+    """Drive into a room: to its most open reachable spot (largest clearance inside the room's
+    rectangle), facing the room's centre."""
+
+    name = "go_to_room"
+    Params = GoToRoomParams
+
+    def goal(self, world, grid, planner) -> tuple[float, float, float]:
+        if world is None:
+            raise HomebotError(f"cannot find room {self.params.room!r}: the backend loaded no world",
+                               hint="run on the sim backend")
+        from skills.navigation.world_data import places
+
+        x0, y0, x1, y1 = places(world).room(self.params.room)
+        rows, cols = np.mgrid[0 : grid.shape[0], 0 : grid.shape[1]]
+        wx, wy = grid.cell_to_world(rows, cols)
+        inside = (wx > x0) & (wx < x1) & (wy > y0) & (wy < y1) & planner.costmap.traversable
+        if not inside.any():
+            raise HomebotError(f"no reachable free space mapped in room {self.params.room!r}",
+                               hint="is its door closed? rebuild the map with the door open")
+        clear = np.where(inside, planner.costmap.clearance, -1.0)
+        r, c = np.unravel_index(int(np.argmax(clear)), clear.shape)
+        gx, gy = grid.cell_to_world(int(r), int(c))
+        cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+        yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > 0.2 else 0.0
+        return gx, gy, yaw
