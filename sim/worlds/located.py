@@ -105,8 +105,9 @@ def pydantic_problems(doc: Located, exc: ValidationError, prefix: Path_ = ()) ->
             msg = f"unknown key {loc[-1]!r}"
         elif err["type"] == "missing":
             msg = f"missing key {loc[-1]!r}"
-        elif loc:
-            msg = f"{'.'.join(str(p) for p in loc)}: {msg}"
+        elif loc:  # the line and column say where; the key says what
+            key = next((str(p) for p in reversed(loc) if not isinstance(p, int)), str(loc[-1]))
+            msg = f"{key}: {msg}"
         if (path, msg) in seen:
             continue
         seen.add((path, msg))
