@@ -116,3 +116,13 @@ def test_msr1_has_no_suction_and_no_head(make_backend) -> None:
     assert not r.has("suction") and not r.has("head")
     with pytest.raises(NotAvailable, match="suction"):
         r.suction.command(True)
+
+
+@pytest.mark.parametrize("robot", ["hsr", "msr1"])
+def test_robots_drive_through_the_apartment_doorways(make_backend, robot: str) -> None:
+    """From the hallway into the living room (1.2 m doorway) and on into the kitchen (1.2 m)."""
+    b = make_backend(robot, world="apartment", people=False)
+    for goal in ((4.5, 5.3, math.pi / 2), (4.2, 6.5, math.pi), (2.8, 6.5, math.pi)):
+        h = run(b, b.robot.base.go_abs(*goal), 40)
+        assert h.succeeded, (goal, h.error)
+    assert b.spec.room_of(b.robot.base.pose.x, b.robot.base.pose.y) == "kitchen"
