@@ -22,7 +22,7 @@ import numpy as np
 import pybullet as pb
 from pybullet_utils.bullet_client import BulletClient
 
-from engine.errors import HomebotError
+from engine.errors import HomebotError, SourceErrors
 from robots.hal import Pose2D, RGBDImage
 from sim.robot import SimRobot
 from sim.sensors import load_renderer, pose_matrix, render
@@ -103,6 +103,11 @@ class SimBackend:
                 proj = pb.computeProjectionMatrixFOV(60, 1.0, 0.1, 10)
                 self.pc.getCameraImage(16, 16, view, proj, renderer=self.renderer, flags=pb.ER_NO_SEGMENTATION_MASK)
             self.world = SimWorld.build(self.spec, self.pc, with_people=people)
+            problems = self.world.contact_problems()  # nothing may start inside another body
+            if problems:
+                self.world.close()
+                self.pc.disconnect()
+                raise SourceErrors(problems)
             sx, sy, syaw = start if start is not None else self.spec.geometry.robot_start  # yaw in degrees
             movable = list(self.world.objects.values())
             out = Path(record) if record else None

@@ -122,6 +122,11 @@ def test_an_object_starting_inside_a_body_is_an_error_naming_both(tmp_path: Path
         check_world(load_world(path))
     msg = exc.value.render()
     assert f"inside.yaml:{line}:" in msg and "'apple' starts inside 'work table'" in msg
+    # the backend refuses the world too, before anything moves
+    from sim.backend import SimBackend
+
+    with pytest.raises(SourceErrors, match="starts inside"):
+        SimBackend("hsr", world=path, echo=None)
 
 
 def test_world_show_draws_a_labelled_picture(tmp_path: Path) -> None:
