@@ -134,16 +134,27 @@ class SimLidar:
 
 
 class SimForceTorque:
-    """Wrist F/T from the reaction force in the sensor joint (``enableJointForceTorqueSensor``)."""
+    """Wrist F/T from the reaction force in the sensor joint (``enableJointForceTorqueSensor``),
+    expressed in the sensor frame of the description (HSR: ``wrist_ft_sensor_frame``, 7.35 cm
+    along the wrist and flipped): F_s = R^T F, tau_s = R^T (tau - p x F)."""
 
     def __init__(self, robot: "SimRobot", spec) -> None:  # type: ignore[no-untyped-def]
         self._robot = robot
         self._joint = robot.joint_index(spec.joint)
         robot.pc.enableJointForceTorqueSensor(robot.body, self._joint, True)
         self._offset = np.zeros(6)
+        child = robot.pc.getJointInfo(robot.body, self._joint)[12].decode()
+        T = np.eye(4)
+        if spec.frame != child:
+            parent, T = robot.description.fixed_transform(spec.frame)
+            if parent != child:  # the frame hangs elsewhere: report in the joint frame
+                T = np.eye(4)
+        self._R, self._p = T[:3, :3], T[:3, 3]
 
     def _read(self) -> np.ndarray:
-        return np.array(self._robot.pc.getJointState(self._robot.body, self._joint)[2], dtype=float)
+        v = np.array(self._robot.pc.getJointState(self._robot.body, self._joint)[2], dtype=float)
+        f, tau = v[:3], v[3:]
+        return np.concatenate([self._R.T @ f, self._R.T @ (tau - np.cross(self._p, f))])
 
     def _wrench(self, v: np.ndarray) -> Wrench:
         return Wrench(tuple(v[:3].tolist()), tuple(v[3:].tolist()), self._robot.clock())  # type: ignore[arg-type]
