@@ -153,6 +153,7 @@ class SimBase:
         self._odom = Pose2D()
         self._last_true: Pose2D | None = None
         self.path: list[Pose2D] = []
+        self.timed: tuple[float, list[Pose2D], list[float]] | None = None
 
     # -- HAL -------------------------------------------------------------------------------
     @property
@@ -168,7 +169,7 @@ class SimBase:
         if self.handle is not None and not self.handle.done:
             self.handle.fail("preempted")
         self.goal = Pose2D(float(x), float(y), normalize_angle(float(yaw)))
-        self.twist = None
+        self.twist, self.timed, self.path = None, None, []
         self.deadline = self.r.clock() + timeout if timeout > 0 else math.inf
         self.stuck_since = None
         self.handle = ActionHandle("base", on_cancel=self.stop)
@@ -179,22 +180,45 @@ class SimBase:
         return self.go_abs(g.x, g.y, g.yaw, timeout)
 
     def follow_trajectory(self, poses: Sequence[Pose2D], time_from_starts: Sequence[float] = ()) -> ActionHandle:
+        """Untimed: drive through the poses in turn (each passed within 15 cm), stop at the last.
+        Timed: track the pose interpolated at each instant (feed-forward plus feedback), then
+        settle on the last pose."""
         if not poses:
             return ActionHandle.failed("no poses", "base")
-        self.path = list(poses[:-1])
+        if time_from_starts and (len(time_from_starts) != len(poses) or any(b <= a for a, b in zip([0.0, *time_from_starts], time_from_starts, strict=False))):
+            return ActionHandle.failed("time_from_starts must be increasing, one per pose", "base")
         last = poses[-1]
-        return self.go_abs(last.x, last.y, last.yaw)
+        handle = self.go_abs(last.x, last.y, last.yaw)
+        if time_from_starts:
+            self.timed = (self.r.clock(), [self.pose, *poses], [0.0, *time_from_starts])
+        else:
+            self.path = list(poses[:-1])
+        return handle
+
+    def _timed_target(self, t: float) -> tuple[Pose2D, np.ndarray] | None:
+        """The pose of the timed trajectory at ``t`` and its velocity (world frame), or None after it."""
+        t0, poses, times = self.timed  # type: ignore[misc]
+        tau = t - t0
+        if tau >= times[-1]:
+            return None
+        k = max(i for i in range(len(times)) if times[i] <= tau)
+        a, b = poses[k], poses[k + 1]
+        f = (tau - times[k]) / (times[k + 1] - times[k])
+        dyaw = normalize_angle(b.yaw - a.yaw)
+        span = times[k + 1] - times[k]
+        pose = Pose2D(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), normalize_angle(a.yaw + f * dyaw))
+        return pose, np.array([(b.x - a.x) / span, (b.y - a.y) / span, dyaw / span])
 
     def command_velocity(self, vx: float, vy: float, wz: float) -> None:
         if self.handle is not None and not self.handle.done:
             self.handle.fail("preempted")
-        self.goal, self.path = None, []
+        self.goal, self.path, self.timed = None, [], None
         v = math.hypot(vx, vy)
         k = min(1.0, self.vmax / v) if v > 0 else 1.0
         self.twist = (vx * k, vy * k, max(-self.wmax, min(self.wmax, wz)))
 
     def stop(self) -> None:
-        self.goal, self.twist, self.path = None, None, []
+        self.goal, self.twist, self.path, self.timed = None, None, [], None
 
     def is_moving(self) -> bool:
         return self.goal is not None or (self.twist is not None and any(abs(c) > 1e-6 for c in self.twist)) or bool(np.any(np.abs(self.cmd) > 1e-4))
@@ -208,7 +232,18 @@ class SimBase:
             if math.hypot(nxt.x - p.x, nxt.y - p.y) < 0.15:
                 self.path.pop(0)
         target = self.path[0] if self.path else self.goal
-        if target is not None:
+        tracked = self._timed_target(t) if self.timed is not None and self.goal is not None else None
+        if self.timed is not None and tracked is None:
+            self.timed = None
+        if tracked is not None:
+            ref, ff = tracked
+            desired[:2] = ff[:2] + 2.0 * np.array([ref.x - p.x, ref.y - p.y])
+            desired[2] = ff[2] + 2.0 * normalize_angle(ref.yaw - p.yaw)
+            v = float(np.linalg.norm(desired[:2]))
+            if v > self.vmax:
+                desired[:2] *= self.vmax / v
+            desired[2] = max(-self.wmax, min(self.wmax, desired[2]))
+        elif target is not None:
             ex, ey = target.x - p.x, target.y - p.y
             eyaw = normalize_angle(target.yaw - p.yaw)
             dist = math.hypot(ex, ey)

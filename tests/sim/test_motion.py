@@ -126,3 +126,23 @@ def test_robots_drive_through_the_apartment_doorways(make_backend, robot: str) -
         h = run(b, b.robot.base.go_abs(*goal), 40)
         assert h.succeeded, (goal, h.error)
     assert b.spec.room_of(b.robot.base.pose.x, b.robot.base.pose.y) == "kitchen"
+
+
+def test_timed_base_trajectory_is_tracked(make_backend) -> None:
+    from robots.hal import Pose2D
+
+    b = make_backend("msr1")  # faster base: 1 m/s
+    base = b.robot.base
+    poses = [Pose2D(2.0, 2.8, math.pi), Pose2D(2.8, 2.8, math.pi / 2), Pose2D(2.8, 2.0, 0.0)]
+    times = [2.0, 4.0, 6.0]
+    h = base.follow_trajectory(poses, times)
+    errors = []
+    for k in range(1, 121):
+        b.step(0.05)
+        if abs(k * 0.05 - 4.0) < 1e-9:  # on time at the middle pose
+            errors.append(math.hypot(base.pose.x - 2.8, base.pose.y - 2.8))
+    assert errors and errors[0] < 0.1
+    run(b, h, 10)
+    assert h.succeeded
+    p = base.pose
+    assert math.hypot(p.x - 2.8, p.y - 2.0) < 0.02 and yaw_error(p.yaw, 0.0) < math.radians(2)
