@@ -55,7 +55,8 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
 
     def sense() -> None:
         s = robot.lidar.scan()
-        mapper.integrate(s.ranges, s.angles, _scan_pose(s))
+        # every other beam: at 8 m two beams are still less than a cell apart
+        mapper.integrate(s.ranges[::2], s.angles[::2], _scan_pose(s))
         p = robot.base.pose
         mapper.clear_footprint(p.x, p.y, limits.radius)
 
@@ -70,7 +71,9 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
     reason = "no reachable frontier left"
     while t < budget:
         grid = mapper.grid()
-        planner = NavPlanner(grid, limits.radius + 0.03, limits.max_linear_speed, limits.max_linear_acceleration)
+        # the map changes every trip: a flat exact search, no precomputation to amortise
+        planner = NavPlanner(grid, limits.radius + 0.03, limits.max_linear_speed, limits.max_linear_acceleration,
+                             mode="exact", landmarks=0)
         here = _pose(robot.base.pose)
         target = _nearest_frontier(grid, planner, here, failed, mapper.hit_box)
         if target is None:

@@ -48,7 +48,7 @@ class NavPlanner:
     precompute their landmark distances and cluster graphs), query many times."""
 
     def __init__(self, grid: OccupancyGrid, radius: float, v_max: float = 0.22, a_max: float = 1.0,
-                 comfort: float = 0.5, mode: str = "visibility", cluster_m: float = 1.6) -> None:
+                 comfort: float = 0.5, mode: str = "visibility", cluster_m: float = 1.6, landmarks: int = 8) -> None:
         if mode not in MODES:
             raise GoalError(f"unknown planner mode {mode!r}", hint=f"one of {', '.join(MODES)}")
         self.grid = grid
@@ -57,7 +57,7 @@ class NavPlanner:
         self.costmap = Costmap.inflate(grid, radius)
         free = self.costmap.traversable
         if mode == "exact":
-            self._search = GridAStar(free, landmarks=8)
+            self._search = GridAStar(free, landmarks=landmarks)
         else:
             cluster = max(8, int(round(cluster_m / grid.resolution)))
             self._search = HierarchicalPlanner(free, cluster=cluster, penalty=self.costmap.penalty(comfort))
