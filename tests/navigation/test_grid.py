@@ -142,11 +142,11 @@ def test_cli_plan_and_info(tmp_path):
     import sys
 
     path = save_map(_room(), tmp_path / "home.yaml")
-    out = subprocess.run([sys.executable, "-m", "engine", "nav", "plan", str(path), "--start", "-1.5,3.5", "--goal", "6,0",
+    out = subprocess.run([sys.executable, "-m", "engine", "nav", "plan", str(path), "--start=-1.5,3.5", "--goal", "6,0",
                           "--radius", "0.2", "--jsonl"], capture_output=True, text=True, check=True).stdout
     rec = json.loads(out)
     assert rec["waypoints"][0] == [-1.5, 3.5] and rec["waypoints"][-1] == [6.0, 0.0] and rec["length_m"] > 7.5
-    p = subprocess.run([sys.executable, "-m", "engine", "nav", "plan", str(path), "--start", "-1.5,3.5", "--goal", "-0.5,0.5",
+    p = subprocess.run([sys.executable, "-m", "engine", "nav", "plan", str(path), "--start=-1.5,3.5", "--goal=-0.5,0.5",
                         "--radius", "0.2"], capture_output=True, text=True)
     assert p.returncode == 1 and "goal (-0.50, 0.50) is inside an obstacle" in p.stderr and "Traceback" not in p.stderr
     p = subprocess.run([sys.executable, "-m", "engine", "nav", "plan", str(path), "--start", "x", "--goal", "1,1"],
