@@ -400,6 +400,11 @@ class _FileChecker:
         """A condition parameter: compile it here (error at its column), record the keys it reads."""
         from engine.expr import ExprError, compile_expr
 
+        if not isinstance(text, str):
+            self.problem(path, f"{what}: must be a string expression, got {type(text).__name__}",
+                         "write the condition as text, for example: \"$count > 2 and $found\"",
+                         reference="bad-expression")
+            return
         try:
             expr = compile_expr(text)
         except ExprError as exc:

@@ -177,6 +177,13 @@ def test_bad_condition_points_at_its_column(tmp_path: Path) -> None:
     assert at(p) == (9, 29)  # the '>' that has no right-hand side
 
 
+def test_condition_that_is_not_text_is_located_not_a_crash(tmp_path: Path) -> None:
+    # Found by the mutation property test: a list in place of the expression crashed the validator.
+    p = one(tmp_path, HEAD + "initial: a\nstates:\n  a:\n    skill: check\n    params: {condition: [1, 2]}\n")
+    assert p.message == "parameter 'condition' of skill 'check': must be a string expression, got list"
+    assert at(p) == (8, 25)
+
+
 def test_port_type_mismatch_across_a_remap(tmp_path: Path) -> None:
     p = one(tmp_path, HEAD + """\
         blackboard:
