@@ -96,7 +96,7 @@ furniture:
   - {name: kitchen counter, kind: counter, room: kitchen, pose: [1.85, 8.65, -90], size: [0.6, 1.2, 0.9], colour: beige, approach: [1.85, 7.9, 90]}
   - {name: sink, kind: sink, room: kitchen, pose: [2.95, 8.65, -90], size: [0.6, 0.8, 0.9], colour: beige, approach: [2.95, 7.9, 90]}
   - {name: kitchen table, kind: table, room: kitchen, pose: [1.5, 6.2, 0], size: [0.8, 1.2, 0.75], colour: wood, approach: [2.35, 6.2, 180]}
-  - {name: trash bin, kind: trash_bin, room: kitchen, pose: [0.3, 4.85, 0], size: [0.35, 0.35, 0.5], colour: grey, approach: [1.0, 4.85, 180]}
+  - {name: trash bin, kind: trash_bin, room: kitchen, pose: [0.3, 4.85, 0], size: [0.35, 0.35, 0.5], colour: grey, approach: [1.0, 4.91, 180]}
   # living room
   - {name: couch, kind: couch, room: living room, pose: [6.5, 8.5, -90], size: [0.9, 2.0, 0.85], colour: dark green, approach: [6.5, 7.5, 90]}
   - {name: coffee table, kind: table, room: living room, pose: [6.5, 6.6, -90], size: [0.5, 1.0, 0.45], colour: dark wood, approach: [6.5, 5.85, 90]}
@@ -104,14 +104,14 @@ furniture:
   - {name: bookshelf, kind: bookshelf, room: living room, pose: [9.77, 6.5, 180], size: [0.35, 0.9, 1.8], colour: dark wood, shelves: 4, approach: [9.0, 6.5, 0]}
   # bedroom
   - {name: bed, kind: bed, room: bedroom, pose: [8.95, 3.2, 180], size: [2.0, 1.4, 0.55], colour: wood, approach: [7.4, 3.2, 0]}
-  - {name: bedside table, kind: table, room: bedroom, pose: [9.7, 2.2, 180], size: [0.4, 0.4, 0.55], colour: wood, approach: [8.95, 2.2, 0]}
+  - {name: bedside table, kind: table, room: bedroom, pose: [9.7, 2.2, 180], size: [0.4, 0.4, 0.55], colour: wood, approach: [8.95, 2.14, 0]}
   - {name: drawer cabinet, kind: drawer_cabinet, room: bedroom, pose: [8.0, 0.28, 90], size: [0.45, 0.8, 0.8], colour: white, drawers: 3, approach: [8.0, 1.15, -90]}
   # office
   - {name: desk, kind: table, room: office, pose: [0.42, 2.5, 0], size: [0.7, 1.4, 0.75], colour: wood, approach: [1.3, 2.5, 180]}
   - {name: office chair, kind: chair, room: office, pose: [1.5, 3.8, -90], size: [0.5, 0.5, 0.9], colour: black, approach: [1.5, 3.0, 90]}
   # hallway
   - {name: entrance, kind: doormat, room: hallway, pose: [4.5, 0.4, 90], size: [0.6, 0.9, 0.01], colour: brown, approach: [4.5, 1.2, -90]}
-  - {name: coat rack, kind: coat_rack, room: hallway, pose: [3.8, 0.35, 0], size: [0.4, 0.4, 1.75], colour: dark wood, approach: [3.85, 1.2, -90]}
+  - {name: coat rack, kind: coat_rack, room: hallway, pose: [3.8, 0.35, 0], size: [0.4, 0.4, 1.75], colour: dark wood, approach: [3.91, 1.2, -90]}
   - {name: hallway cabinet, kind: cabinet, room: hallway, pose: [5.25, 3.6, 180], size: [0.4, 1.0, 0.9], colour: white, approach: [4.45, 3.6, 0]}
 
 placements:

@@ -42,6 +42,10 @@ def test_arena_keys_stay_plain_for_the_language_loader() -> None:
 
 
 def test_every_location_has_a_free_approach_pose_facing_it() -> None:
+    """Free for the loader's 0.25 m, and in the default world for either robot's footprint."""
+    from robots import load_robot
+
+    radius = max(ROBOT_RADIUS, *(load_robot(n).footprint_radius for n in ("hsr", "msr1")))
     w = load_world("apartment")
     by_name = {f.name: f for f in w.geometry.furniture}
     for loc in w.arena.locations:
@@ -50,7 +54,7 @@ def test_every_location_has_a_free_approach_pose_facing_it() -> None:
         assert w.room_of(x, y) == f.room
         for other in w.geometry.furniture:
             if other.kind != "doormat":
-                assert point_polygon_distance(np.array([x, y]), footprint(other)) >= ROBOT_RADIUS
+                assert point_polygon_distance(np.array([x, y]), footprint(other)) >= radius, (loc.name, other.name)
         cx, cy = footprint(f).mean(axis=0)
         assert abs((math.atan2(cy - y, cx - x) - yaw + math.pi) % (2 * math.pi) - math.pi) < math.radians(35)
 
