@@ -4,8 +4,8 @@ Both are tick-driven wrappers around :class:`skills.navigation.navigator.Navigat
 tick plans, every tick localises (MCL by default; ``localisation: exact`` takes the base's pose,
 the named option for tests of other parts), follows the path and commands the base; halting stops
 the base. The map is a ROS ``map_server`` file: the ``map`` parameter, else the environment
-variable ``HOMEBOT_MAP``, else ``~/.cache/homebot/maps/<world>.yaml`` (what ``homebot map build
---world <world> --out ...`` writes). Locations and rooms come from the world file the backend
+variable ``HOMEBOT_MAP``, else ``~/.cache/homebot/maps/<world>.yaml``, else the map shipped in
+``skills/navigation/maps/<world>.yaml`` (both made by ``homebot map build --world <world> --out ...``). Locations and rooms come from the world file the backend
 loaded (``ctx.world_path``): each location's explicit approach pose, each room's rectangle.
 """
 
@@ -26,6 +26,8 @@ from skills.navigation.navigator import Navigator
 
 OUTCOMES = (SUCCEEDED, "no_valid_path", "goal_occupied", "timeout", "localisation_lost", "blocked", FAILED)
 _PLANNERS: OrderedDict = OrderedDict()
+SHIPPED_MAPS = Path(__file__).resolve().parent / "maps"
+"""Maps built with ``homebot map build --world <name> --seed 0`` and shipped for the default world."""
 
 
 def default_map_path(world_path: Path | None) -> Path | None:
@@ -34,7 +36,12 @@ def default_map_path(world_path: Path | None) -> Path | None:
         return Path(env)
     if world_path is None:
         return None
-    return Path.home() / ".cache" / "homebot" / "maps" / f"{Path(world_path).stem}.yaml"
+    stem = Path(world_path).stem
+    cached = Path.home() / ".cache" / "homebot" / "maps" / f"{stem}.yaml"
+    if cached.is_file():
+        return cached
+    shipped = SHIPPED_MAPS / f"{stem}.yaml"
+    return shipped if shipped.is_file() else cached
 
 
 def _planner_for(map_path: Path, radius: float, vmax: float, amax: float, mode: str):

@@ -118,6 +118,9 @@ def test_navigate_between_rooms_with_localisation(sim, sim_map):
         report.append((target, out, round(err, 3), round(yerr, 1), touched))
         room = P.room_of[target]
         assert not touched, report[-1]
+    errs = [r[2] for r in report]
+    print(f"\nnavigate: {good}/{PAIRS} pairs within 5 cm and 5 deg, arrival error mean {np.mean(errs):.3f} m "
+          f"max {max(errs):.3f} m, localisation error mean {np.mean(loc):.3f} m")
     assert good >= PAIRS - PAIRS // 50, report
     assert float(np.mean(loc)) < 0.05
 
@@ -159,6 +162,12 @@ def test_skills_through_the_runner(sim, sim_map):
     assert s == "failed"
     s, r = run("navigate", {"pose": [1.5, 6.2, 0]})  # inside the kitchen table
     assert s == "goal_occupied"
+    # no map given: the map shipped for the default world (built by `homebot map build`)
+    r = Runner(SkillNode("navigate", {"to": "hallway cabinet"}), backend=sim, clock=SimClock(DT))
+    for _ in range(3000):
+        if (s := r.step()) != "running":
+            break
+    assert s == "succeeded"
     # halting mid-way stops the base
     r = Runner(SkillNode("navigate", {"to": "coat rack", "map": str(path)}), backend=sim, clock=SimClock(DT))
     for _ in range(30):
