@@ -24,6 +24,15 @@ class BaseLimits:
     max_angular_acceleration: float
 
     @classmethod
+    def from_description(cls, desc) -> "BaseLimits":
+        """From a robot description object (``robots.load_robot(name)`` or ``robot.description``)."""
+        radius = float(desc.footprint_radius)
+        return cls(radius=radius, inflation_radius=float(getattr(desc, "inflation_radius", None) or radius),
+                   max_linear_speed=float(desc.max_linear_speed), max_angular_speed=float(desc.max_angular_speed),
+                   max_linear_acceleration=float(desc.max_linear_acceleration),
+                   max_angular_acceleration=float(desc.max_angular_acceleration))
+
+    @classmethod
     def for_robot(cls, name: str) -> "BaseLimits":
         """Read the limits of robot ``name`` from its description (``robots.load_robot``)."""
         try:
@@ -31,7 +40,10 @@ class BaseLimits:
         except ImportError as exc:
             raise NotAvailable("robot descriptions are not available (robots.load_robot missing)",
                                hint="install homebot with its robots package") from exc
-        base = load_robot(name).base
+        desc = load_robot(name)
+        if hasattr(desc, "footprint_radius"):
+            return cls.from_description(desc)
+        base = desc.base
         get = base.get if isinstance(base, dict) else (lambda k, d=None: getattr(base, k, d))
         radius = float(get("footprint_radius", None) or get("radius"))
         return cls(

@@ -100,7 +100,9 @@ class _NavSkill(Skill):
                     robot.part(part)  # raises NotAvailable with the robot's reason
             from skills.navigation.limits import BaseLimits
 
-            limits = BaseLimits.for_robot(robot.name if isinstance(getattr(robot, "name", None), str) else "hsr")
+            desc = getattr(robot, "description", None)
+            limits = (BaseLimits.from_description(desc) if desc is not None and hasattr(desc, "footprint_radius")
+                      else BaseLimits.for_robot(robot.name))
             world = getattr(self.ctx, "world_path", None)
             map_path = Path(self.params.map) if self.params.map else default_map_path(world)
             if map_path is None or not map_path.is_file():
@@ -132,8 +134,12 @@ class _NavSkill(Skill):
             self.outcome_msg = nav.stats.message
             if nav.stats.message:
                 self.ctx.log(f"navigation {out}: {nav.stats.message}")
-            x, y, yaw = nav.localise() if nav.localisation == "exact" else (
-                nav.mcl.estimate().x, nav.mcl.estimate().y, nav.mcl.estimate().yaw) if nav.mcl else (0.0, 0.0, 0.0)
+            if nav.mcl is not None:
+                e = nav.mcl.estimate()
+                x, y, yaw = e.x, e.y, e.yaw
+            else:
+                p = self.ctx.robot.base.pose
+                x, y, yaw = p.x, p.y, p.yaw
             self.write("navigation.pose", [x, y, math.degrees(yaw)])
         return out
 
