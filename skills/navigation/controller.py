@@ -279,7 +279,7 @@ class PathFollower:
                 near = np.vstack([near, self._walls.data[idx]])
         # Only moving tracks go into the velocity-obstacle test (standing clutter is the static
         # check's and the brake's business), over no longer than it takes to reach the goal.
-        moving_tracks = [t for t in tracks if float(np.hypot(*t[1])) > 0.1]
+        moving_tracks = [t for t in tracks if float(np.hypot(*t[1])) > 0.2]
         horizon = min(cfg.horizon, dist_goal / max(float(np.hypot(*desired)), 0.05) + 0.5)
         if dist_goal > 0.1:  # the last centimetres onto the goal are the brake's business alone
             desired = self._avoid(here, desired, moving_tracks, near, horizon)
@@ -346,9 +346,13 @@ class PathFollower:
             st.stopped_since = None
             if st.status == "blocked":
                 st.status = "following"
-        yielding = any(float(np.hypot(*(c - here))) < 1.5 and float(np.hypot(*v)) > 0.05 for c, v, _ in tracks)
+        yielding = any(float(np.hypot(*(c - here))) < 1.5 and float(np.hypot(*v)) > 0.2 for c, v, _ in tracks)
         if yielding:  # waiting for a person to pass is not being stuck
             st.progress_at = now
+        # no progress along the path for block_time (and no person to wait for): blocked, so the
+        # navigator re-plans with what the laser sees; much longer: stuck, so it backs off
+        if now - st.progress_at > cfg.block_time and dist_goal > 0.1 and not final and st.status == "following":
+            st.status = "blocked"
         if now - st.progress_at > cfg.stuck_time and dist_goal > 0.1 and not final:
             st.status = "stuck"
         c, s_ = math.cos(yaw), math.sin(yaw)

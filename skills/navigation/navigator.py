@@ -86,6 +86,7 @@ class Navigator:
         self._recover_until: float | None = None
         self._settle = 0
         self._dist_occ: np.ndarray | None = None
+        self._blocked: np.ndarray | None = None
 
     # -- pose --------------------------------------------------------------------------------
     def localise(self, scan=None) -> tuple[float, float, float]:
@@ -210,9 +211,11 @@ class Navigator:
         r, c = self.grid.world_to_cell(near[:, 0], near[:, 1]) if len(near) else (np.zeros(0, int), np.zeros(0, int))
         h, w = self.grid.shape
         ok = (r >= 0) & (r < h) & (c >= 0) & (c < w)
-        mask = np.zeros(self.grid.shape, dtype=bool)
-        mask[r[ok], c[ok]] = True
-        out = self._plan(pose, now, self.planner.set_obstacles(mask))
+        # the blockages seen on this trip accumulate, so two blocked ways do not alternate
+        if self._blocked is None:
+            self._blocked = np.zeros(self.grid.shape, dtype=bool)
+        self._blocked[r[ok], c[ok]] = True
+        out = self._plan(pose, now, self.planner.set_obstacles(self._blocked))
         return out if out == RUNNING else self._finish(out, self.stats.message)
 
     def _recover(self, now: float) -> str:

@@ -140,3 +140,24 @@ def test_exact_localisation_option_uses_the_base_pose(flat_map):
     world = FakeWorld(two_rooms(), 0.02, (1.0, 1.0, 0.0), seed=0)
     nav = Navigator(world.robot, flat_map, LIM, localisation="exact")
     assert nav.localise() == (1.0, 1.0, 0.0) and nav.mcl is None
+
+
+def test_replans_around_an_unmapped_blockage():
+    """A box nobody mapped stands in the near doorway: the robot stops short of it, adds it to
+    the map and re-plans through the far doorway."""
+    res = 0.02
+    occ = two_rooms(res)
+    occ[int(2.8 / res) : int(3.8 / res), int(3.0 / res) : int(3.1 / res)] = False  # a second doorway, y 2.8..3.8
+    mapped = _mapped(FakeWorld(occ, res, (1.0, 1.0, 0.0), seed=1))
+    blocked = occ.copy()
+    blocked[int(1.5 / res) : int(2.5 / res), int(3.2 / res) : int(3.5 / res)] = True  # the unmapped box
+    world = FakeWorld(blocked, res, (1.0, 1.6, 0.0), seed=2)
+    nav = Navigator(world.robot, mapped, LIM, localisation="exact")
+    goal = (4.6, 1.6, 0.0)
+    out, t = nav.start(goal, 0.0), 0.0
+    while out == "running" and t < 200:
+        world.step(0.1)
+        t += 0.1
+        out = nav.tick(t)
+    assert out == "succeeded", nav.stats.message
+    assert nav.stats.replans >= 1 and world.collisions == 0
