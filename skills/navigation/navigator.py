@@ -214,17 +214,26 @@ class Navigator:
         # the blockages seen on this trip accumulate, so two blocked ways do not alternate
         if self._blocked is None:
             self._blocked = np.zeros(self.grid.shape, dtype=bool)
-        self._blocked[r[ok], c[ok]] = True
+        r, c = r[ok], c[ok]
+        # points the map explains (within 12 cm of a mapped obstacle) are not a new blockage
+        explained = self._dist_occ[r, c] <= 0.12 if self._dist_occ is not None else self.grid.data[r, c] >= 50
+        new = ~self._blocked[r, c] & ~explained
+        if not new.any():
+            # nothing the map lacks is in the way: the base itself is stuck, so recover
+            self.stats.replans -= 1
+            return self._recover(now)
+        self._blocked[r, c] = True
         out = self._plan(pose, now, self.planner.set_obstacles(self._blocked))
         return out if out == RUNNING else self._finish(out, self.stats.message)
 
     def _recover(self, now: float) -> str:
-        """Back off for a second (rotate a little) and plan again."""
+        """Turn on the spot for two seconds (a round base cannot hit anything turning in place;
+        the laser sweeps what was behind it) and plan again from where the robot is."""
         self.stats.recoveries += 1
         if self.stats.recoveries > 3:
             return self._finish("blocked", "stuck after 3 recoveries")
-        self.robot.base.command_velocity(-0.1, 0.0, 0.3)
-        self._recover_until = now + 1.5
+        self.robot.base.command_velocity(0.0, 0.0, 0.8)
+        self._recover_until = now + 2.0
         return RUNNING
 
     def _finish(self, outcome: str, message: str) -> str:

@@ -114,6 +114,9 @@ class FakeWorld:
         first = np.where(hit.any(axis=1), hit.argmax(axis=1), -1)
         return np.where(first >= 0, t[np.maximum(first, 0)], np.inf)
 
+    stalled = False
+    """A wedged base: the wheels turn (odometry moves), the robot does not."""
+
     def step(self, dt: float) -> None:
         b = self.base
         vx, vy, wz = b.cmd
@@ -121,6 +124,8 @@ class FakeWorld:
             th = pose[2]
             dx = (math.cos(th) * vx - math.sin(th) * vy) * dt
             dy = (math.sin(th) * vx + math.cos(th) * vy) * dt
+            if noise and self.stalled:
+                continue
             if noise:  # the wheels slip: truth differs from what odometry integrates
                 k = 1.0 + self.rng.normal(0, self.slip)
                 dx, dy = dx * k, dy * k

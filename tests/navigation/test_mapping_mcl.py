@@ -161,3 +161,20 @@ def test_replans_around_an_unmapped_blockage():
         out = nav.tick(t)
     assert out == "succeeded", nav.stats.message
     assert nav.stats.replans >= 1 and world.collisions == 0
+
+
+def test_wedged_base_recovers_then_gives_up():
+    """The wheels turn but the robot does not move and nothing new is in view: the navigator
+    turns on the spot to recover (three times), then reports ``blocked``; the base is stopped."""
+    world = FakeWorld(two_rooms(), 0.02, (1.0, 1.0, 0.0), seed=0)
+    world.stalled = True
+    nav = Navigator(world.robot, _mapped(FakeWorld(two_rooms(), 0.02, (1.0, 1.0, 0.0), seed=1)), LIM,
+                    localisation="exact")
+    out, t, turned = nav.start((2.0, 1.0, 0.0), 0.0), 0.0, False
+    while out == "running" and t < 120:
+        world.step(0.1)
+        t += 0.1
+        out = nav.tick(t)
+        turned |= bool(world.base.cmd[2] != 0 and world.base.cmd[0] == 0 and world.base.cmd[1] == 0)
+    assert out == "blocked" and nav.stats.recoveries == 4 and turned
+    assert not world.base.is_moving()
