@@ -263,11 +263,13 @@ CMDGEN: dict[str, list[str]] = {
         "Tell me what's the biggest object on the desk",
         "Could you tell me which is the heaviest object on the kitchen table",
         "Please tell me what's the smallest object on the bookshelf",
+        "Robot please tell me which is the lightest object on the side table",
     ],
     "tellPropCatOnPlcmt": [
         "Tell me what's the lightest drink on the side table",
         "Could you tell me which is the biggest fruit on the coffee table",
         "Please tell me what's the thinnest snack on the desk",
+        "Robot please tell me which is the smallest dish on the kitchen table",
     ],
     "tellThreePropObjOnPlcmt": [
         "Tell me which are the three thinnest snacks on the desk",
