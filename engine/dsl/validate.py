@@ -354,6 +354,10 @@ class _FileChecker:
                 loc = tuple(error["loc"])
                 if loc and (loc[0] in refs or loc[0] in nested or loc[0] in expressions):
                     continue
+                if not loc and (refs or nested or expressions & set(params)):
+                    # A model-level rule ("exactly one of to/pose") may depend on a `$key` value
+                    # that exists only at run time; the runtime applies it on entry.
+                    continue
                 ppath = path + ("params",) + loc
                 if error["type"] == "missing":
                     self.problem(path + ("params",) if params else path + ("skill",),

@@ -21,6 +21,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from engine.errors import HomebotError
+from engine.registry import unknown_name_hint
 from engine.skill import FAILED, HALTED, RUNNING, SUCCEEDED, Skill
 from skills.navigation.navigator import Navigator
 
@@ -71,7 +72,8 @@ class _NavParams(BaseModel):
 
 
 class NavigateParams(_NavParams):
-    to: str | None = Field(None, description="a location name of the world (its approach pose)")
+    to: str | None = Field(None, description="a location of the world (its approach pose), a room (its most open "
+                                             "spot), or 'operator' (the instruction point, where the robot started)")
     pose: list[float] | None = Field(None, min_length=3, max_length=3, description="[x, y, yaw_deg] in the map frame")
 
     @model_validator(mode="after")
@@ -163,7 +165,20 @@ class Navigate(_NavSkill):
                                hint="give pose: [x, y, yaw_deg] instead, or run on the sim backend")
         from skills.navigation.world_data import places
 
-        return places(world).approach(self.params.to)
+        P = places(world)
+        to = self.params.to
+        if to in P.rooms and to not in P.approaches:
+            return room_goal(to, P.room(to), grid, planner)
+        if to == OPERATOR and to not in P.approaches:
+            if P.start is None:
+                raise HomebotError("cannot go to the operator: the world has no robot_start (the instruction point)",
+                                   hint="add robot_start: [x, y, yaw_deg] to the world file")
+            return P.start
+        if to not in P.approaches:
+            known = set(P.approaches) | set(P.rooms) | {OPERATOR}
+            raise HomebotError(f"unknown location or room {to!r}", hint=unknown_name_hint(str(to), known, "places"),
+                               reference="nav-unknown-location")
+        return P.approach(to)
 
 
 class GoToRoomParams(_NavParams):
@@ -183,16 +198,25 @@ class GoToRoom(_NavSkill):
                                hint="run on the sim backend")
         from skills.navigation.world_data import places
 
-        x0, y0, x1, y1 = places(world).room(self.params.room)
-        rows, cols = np.mgrid[0 : grid.shape[0], 0 : grid.shape[1]]
-        wx, wy = grid.cell_to_world(rows, cols)
-        inside = (wx > x0) & (wx < x1) & (wy > y0) & (wy < y1) & planner.costmap.traversable
-        if not inside.any():
-            raise HomebotError(f"no reachable free space mapped in room {self.params.room!r}",
-                               hint="is its door closed? rebuild the map with the door open")
-        clear = np.where(inside, planner.costmap.clearance, -1.0)
-        r, c = np.unravel_index(int(np.argmax(clear)), clear.shape)
-        gx, gy = grid.cell_to_world(int(r), int(c))
-        cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
-        yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > 0.2 else 0.0
-        return gx, gy, yaw
+        return room_goal(self.params.room, places(world).room(self.params.room), grid, planner)
+
+
+OPERATOR = "operator"
+"""The person who gave the command: "me" in a GPSR sentence, waiting at the instruction point."""
+
+
+def room_goal(name: str, box: tuple[float, float, float, float], grid, planner) -> tuple[float, float, float]:
+    """The most open reachable spot of a room (largest clearance inside its rectangle), facing its centre."""
+    x0, y0, x1, y1 = box
+    rows, cols = np.mgrid[0 : grid.shape[0], 0 : grid.shape[1]]
+    wx, wy = grid.cell_to_world(rows, cols)
+    inside = (wx > x0) & (wx < x1) & (wy > y0) & (wy < y1) & planner.costmap.traversable
+    if not inside.any():
+        raise HomebotError(f"no reachable free space mapped in room {name!r}",
+                           hint="is its door closed? rebuild the map with the door open")
+    clear = np.where(inside, planner.costmap.clearance, -1.0)
+    r, c = np.unravel_index(int(np.argmax(clear)), clear.shape)
+    gx, gy = grid.cell_to_world(int(r), int(c))
+    cx, cy = 0.5 * (x0 + x1), 0.5 * (y0 + y1)
+    yaw = math.atan2(cy - gy, cx - gx) if math.hypot(cx - gx, cy - gy) > 0.2 else 0.0
+    return gx, gy, yaw

@@ -9,8 +9,8 @@ along the way, and with the walking person: no contact and no stop longer than 2
 The bedroom door is closed in the default world (it has a latch and a lever), so bedroom
 locations are unreachable for the base alone and left out of the pairs.
 
-The full 50-pair run takes several minutes; CI runs ``HOMEBOT_NAV_PAIRS`` pairs (default 8).
-Set ``HOMEBOT_NAV_PAIRS=50`` for the issue's full acceptance run.
+The 50-pair acceptance run takes about three minutes on two cores; set ``HOMEBOT_NAV_PAIRS=8``
+for a quick local run (the pass rule scales: at most one miss in fifty).
 """
 
 from __future__ import annotations
@@ -32,7 +32,7 @@ from skills.navigation.navigator import Navigator  # noqa: E402
 from skills.navigation.planner import NavPlanner  # noqa: E402
 from skills.navigation.world_data import places  # noqa: E402
 
-PAIRS = int(os.environ.get("HOMEBOT_NAV_PAIRS", "8"))
+PAIRS = int(os.environ.get("HOMEBOT_NAV_PAIRS", "50"))
 DT = 0.1
 
 
@@ -177,3 +177,38 @@ def test_skills_through_the_runner(sim, sim_map):
     for _ in range(10):
         sim.step(DT)
     assert not sim.robot.base.is_moving()
+
+
+def test_a_spoken_command_drives_the_robot_through_the_task_queue(sim, sim_map):
+    """Sentence -> tasks -> missions/tasks/navigate.yaml -> navigate skill -> the base moves.
+
+    "Go to the kitchen" names a room, so the robot must end inside the kitchen's rectangle;
+    then "operator" is the instruction point (the world's robot_start), which it must reach
+    within 5 cm."""
+    from engine.clock import SimClock
+    from engine.dsl import task_factory
+    from engine.language import front_end
+    from engine.runner import Runner
+    from engine.task_queue import TaskQueue
+    from engine.tasks import Task
+
+    _, _, world = sim_map
+    tasks = front_end().tasks_for("Go to the kitchen")
+    assert [(t.kind, t.args) for t in tasks] == [("navigate", {"to": "kitchen"})]
+
+    def run(queue_tasks):
+        r = Runner(TaskQueue(task_factory(), queue_tasks), backend=sim, clock=SimClock(DT))
+        for _ in range(4000):
+            if (s := r.step()) != "running":
+                return s
+        return s
+
+    assert run(tasks) == "succeeded"
+    x0, y0, x1, y1 = places(world).room("kitchen")
+    p = sim.robot.base.pose
+    assert x0 < p.x < x1 and y0 < p.y < y1, (p, (x0, y0, x1, y1))
+    assert run([Task(kind="navigate", args={"to": "operator"})]) == "succeeded"
+    sx, sy, _ = places(world).start
+    p = sim.robot.base.pose
+    assert math.hypot(p.x - sx, p.y - sy) <= 0.05
+    assert run([Task(kind="navigate", args={"to": "kichen"})]) == "failed"  # unknown place: a clean failure
