@@ -91,3 +91,16 @@ def test_every_hal_part_the_robot_has_implements_its_protocol(make_backend, robo
     assert h.succeeded and b.robot.speech.log[-1][1] == "hello"
     js = r.arm.joint_state
     assert len(js.names) == len(js.positions) and set(r.arm.joint_names) <= set(js.names)
+
+
+@pytest.mark.skipif(__import__("shutil").which("espeak-ng") is None, reason="espeak-ng is not installed")
+def test_speech_is_written_as_wav_when_recording(make_backend, tmp_path) -> None:
+    import wave
+
+    b = make_backend("hsr", record=str(tmp_path))
+    h = run(b, b.robot.speech.say("The cola is on the kitchen table"))
+    assert h.succeeded
+    wavs = sorted(tmp_path.glob("speech_*.wav"))
+    assert [w.name for w in wavs] == ["speech_001.wav"]
+    with wave.open(str(wavs[0])) as w:
+        assert w.getnframes() / w.getframerate() > 1.0  # a spoken sentence, not an empty file
