@@ -42,8 +42,13 @@ class _Canvas:
     def text(self, s: str, x: float, y: float, scale: float = 0.42, col: tuple[int, int, int] = (30, 30, 30)) -> None:
         (tw, th), _ = cv2.getTextSize(s, cv2.FONT_HERSHEY_SIMPLEX, scale, 1)
         u, v = self.px(x, y)
-        cv2.putText(self.img, s, (u - tw // 2, v + th // 2), cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 2, cv2.LINE_AA)
-        cv2.putText(self.img, s, (u - tw // 2, v + th // 2), cv2.FONT_HERSHEY_SIMPLEX, scale, col, 1, cv2.LINE_AA)
+        o = (u - tw // 2, v + th // 2)
+        # A white halo for legibility over furniture: the same thin glyphs shifted by one pixel
+        # (a thicker stroke would not do: OpenCV widens each glyph's advance with the thickness,
+        # so a thick halo drifts right of the text it should outline).
+        for du, dv in ((-1, 0), (1, 0), (0, -1), (0, 1)):
+            cv2.putText(self.img, s, (o[0] + du, o[1] + dv), cv2.FONT_HERSHEY_SIMPLEX, scale, (255, 255, 255), 1, cv2.LINE_AA)
+        cv2.putText(self.img, s, o, cv2.FONT_HERSHEY_SIMPLEX, scale, col, 1, cv2.LINE_AA)
 
 
 def _part_outline(part: Part, x: float, y: float, yaw: float) -> np.ndarray:
