@@ -108,13 +108,21 @@ Expander = Callable[[Context, dict], None]
 EXPANDERS: dict[str, Expander] = {}
 
 
-def expands(*kinds: str) -> Callable[[Expander], Expander]:
-    def register(fn: Expander) -> Expander:
-        for kind in kinds:
-            EXPANDERS[kind] = fn
-        return fn
+def registrar(table: dict[str, Expander]) -> Callable[..., Callable[[Expander], Expander]]:
+    """A decorator factory that files an expander under the clause kinds it handles in ``table``."""
 
-    return register
+    def expands(*kinds: str) -> Callable[[Expander], Expander]:
+        def register(fn: Expander) -> Expander:
+            for kind in kinds:
+                table[kind] = fn
+            return fn
+
+        return register
+
+    return expands
+
+
+expands = registrar(EXPANDERS)
 
 
 # ---- current generator: main commands ----------------------------------------------------------

@@ -10,21 +10,14 @@ and anywhere when there is none; a person's whereabouts are asked of the operato
 
 from __future__ import annotations
 
-from collections.abc import Callable
 
-from engine.language.expand import ANSWER, EXPANDERS, OPERATOR, Context, Expander
+from engine.language.expand import ANSWER, EXPANDERS, OPERATOR, Context, Expander, registrar
 
 CMDGEN: dict[str, Expander] = {}
 """Expanders of the 2016-2019 kinds; a kind missing here expands as the current kind of that name."""
 
 
-def expands(*kinds: str) -> Callable[[Expander], Expander]:
-    def register(fn: Expander) -> Expander:
-        for kind in kinds:
-            CMDGEN[kind] = fn
-        return fn
-
-    return register
+expands = registrar(CMDGEN)
 
 
 def _default_places(c: Context, a: dict) -> list[str]:
