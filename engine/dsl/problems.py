@@ -91,8 +91,7 @@ def _type_words(error: dict[str, Any]) -> str:
     return msg[0].lower() + msg[1:] if msg else msg
 
 
-def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root: Any = m.Mission,
-                  what: str | None = None) -> list[SourceProblem]:
+def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root: Any = m.Mission) -> list[SourceProblem]:
     """One :class:`SourceProblem` per pydantic error, located in ``doc`` (``prefix`` + loc)."""
     out: list[SourceProblem] = []
     merged: dict[Path_, list[dict[str, Any]]] = {}
@@ -107,7 +106,6 @@ def problems_from(doc: Document, exc: ValidationError, prefix: Path_ = (), root:
                 path = path[:-1]
             merged.setdefault(path, []).append(error)
             continue
-        here = what or _describe(path[:-1] if path else path)
         if kind == "extra_forbidden":
             key = str(path[-1])
             owner = model_at(loc[:-1], root)

@@ -10,7 +10,6 @@ and anywhere when there is none; a person's whereabouts are asked of the operato
 
 from __future__ import annotations
 
-
 from engine.language.expand import ANSWER, EXPANDERS, OPERATOR, Context, Expander, registrar
 
 CMDGEN: dict[str, Expander] = {}

@@ -186,7 +186,7 @@ class HierarchicalPlanner:
         else:
             out = _walk(ps, int(self._local_of[self._node_cell[inner[0]]]), cs.cells)
             for a, b in zip(inner, inner[1:]):
-                ca, cb = self._node_cell[a], self._node_cell[b]
+                cb = self._node_cell[b]
                 cl_a, cl_b = self._node_cluster[a], self._node_cluster[b]
                 if cl_a != cl_b:
                     out.append(cb)
