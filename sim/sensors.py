@@ -1,8 +1,8 @@
 """Simulated sensors from the robots' own mounts: RGB-D cameras, the 2-D lidar, wrist F/T.
 
-Cameras render with PyBullet's EGL plugin when it loads (headless OpenGL; about 15-18 ms for
-640x480 on Mesa's software driver here) and with the built-in TinyRenderer otherwise (about
-100 ms); the choice is logged once per process. Depth is linearised from the z-buffer to metres
+Cameras render with PyBullet's EGL plugin when it loads (headless OpenGL; about 12-15 ms for
+640x480 RGB-D of the apartment on Mesa's software driver here, without shadows) and with the
+built-in TinyRenderer otherwise (about 100 ms); the choice is logged once per process. Depth is linearised from the z-buffer to metres
 along the optical axis (``far*near/(far-(far-near)*d)``); pixels beyond the camera's far plane
 are ``nan``. Segmentation masks are never part of a capture: only :class:`Oracle` hands them out,
 so perception code cannot use ground truth by accident.
@@ -17,6 +17,7 @@ import math
 import pkgutil
 from typing import TYPE_CHECKING
 
+import cv2
 import numpy as np
 import pybullet as pb
 
@@ -60,12 +61,36 @@ def render(pc, T: np.ndarray, K: CameraIntrinsics, near: float, far: float, rend
     view = pb.computeViewMatrix(eye.tolist(), target.tolist(), up.tolist())
     proj = pb.computeProjectionMatrixFOV(math.degrees(K.vertical_fov), K.width / K.height, near, far)
     flags = 0 if segmentation else pb.ER_NO_SEGMENTATION_MASK
-    _, _, rgba, zbuf, seg = pc.getCameraImage(K.width, K.height, view, proj, renderer=renderer, flags=flags)
-    rgb = np.asarray(rgba, np.uint8).reshape(K.height, K.width, 4)[:, :, :3].copy()
+    extra = _without_shadow_pass(view, proj) if renderer == pb.ER_BULLET_HARDWARE_OPENGL else {}
+    if extra:
+        flags |= pb.ER_USE_PROJECTIVE_TEXTURE
+    _, _, rgba, zbuf, seg = pc.getCameraImage(K.width, K.height, view, proj, renderer=renderer, flags=flags, **extra)
+    rgb = cv2.cvtColor(np.asarray(rgba, np.uint8).reshape(K.height, K.width, 4), cv2.COLOR_RGBA2RGB)
     z = np.asarray(zbuf, np.float32).reshape(K.height, K.width)
-    depth = (far * near / (far - (far - near) * z)).astype(np.float32)
-    depth[z >= 1.0 - 1e-7] = np.nan
-    return rgb, depth, (np.asarray(seg, np.int32).reshape(K.height, K.width) if segmentation else None)
+    return rgb, linear_depth(z, near, far), (np.asarray(seg, np.int32).reshape(K.height, K.width) if segmentation else None)
+
+
+def _without_shadow_pass(view, proj) -> dict:  # type: ignore[no-untyped-def]
+    """``getCameraImage`` options that make the EGL plugin draw the scene once, not twice.
+
+    The plugin otherwise renders the whole scene into a 4096x4096 shadow map on every frame (no
+    API turns that off): about half of a 640x480 frame on llvmpipe. Its projective-texture pass is
+    a single lit pass without shadows; our bodies have no textures (only the default white one),
+    so projecting "their texture" from the camera itself leaves the colours as they are, shadows
+    aside (a textured body would come out wrong: give it the two-pass path back). Depth and
+    segmentation are the same either way.
+    """
+    return {"projectiveTextureView": view, "projectiveTextureProj": proj}
+
+
+def linear_depth(z: np.ndarray, near: float, far: float) -> np.ndarray:
+    """Metres along the optical axis from z-buffer values, ``nan`` at the far plane: in place on
+    one float32 array (a 640x480 frame costs a quarter of the naive expression's time)."""
+    depth = z * np.float32(near - far)
+    depth += np.float32(far)
+    np.divide(np.float32(far * near), depth, out=depth)
+    depth[z >= np.float32(1.0 - 1e-7)] = np.nan
+    return depth
 
 
 class SimCamera:
