@@ -53,6 +53,21 @@ class Announce(Skill):
 SKILLS = {c.name: c for c in (Detect, Measure, Announce, Log, Set, Check, Succeed)}
 
 
+GREET_TASK = """\
+    version: 1
+    name: greet
+    inputs:
+      who: {type: str}
+    outcomes: [succeeded, failed]
+    initial: hello
+    states:
+      hello:
+        skill: log
+        params: {message: $who}
+    """
+"""A task machine whose one input, ``who``, is logged: the queue tests' task kind."""
+
+
 def write(tmp_path: Path, name: str, text: str) -> Path:
     path = tmp_path / name
     path.parent.mkdir(parents=True, exist_ok=True)
@@ -192,18 +207,7 @@ def test_task_factory_reports_an_unknown_kind(tmp_path: Path) -> None:
 
 
 def test_queue_mission_checks_task_args(tmp_path: Path) -> None:
-    write(tmp_path, "tasks/greet.yaml", """\
-        version: 1
-        name: greet
-        inputs:
-          who: {type: str}
-        outcomes: [succeeded, failed]
-        initial: hello
-        states:
-          hello:
-            skill: log
-            params: {message: $who}
-        """)
+    write(tmp_path, "tasks/greet.yaml", GREET_TASK)
     path = write(tmp_path, "q.yaml", """\
         version: 1
         name: q
@@ -241,18 +245,7 @@ def test_an_output_left_unremapped_still_reaches_the_scope(tmp_path: Path) -> No
 
 
 def test_queue_task_args_that_are_references_read_the_missions_keys(tmp_path: Path) -> None:
-    write(tmp_path, "tasks/greet.yaml", """\
-        version: 1
-        name: greet
-        inputs:
-          who: {type: str}
-        outcomes: [succeeded, failed]
-        initial: hello
-        states:
-          hello:
-            skill: log
-            params: {message: $who}
-        """)
+    write(tmp_path, "tasks/greet.yaml", GREET_TASK)
     path = write(tmp_path, "q.yaml", """\
         version: 1
         name: q
