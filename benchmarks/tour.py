@@ -10,6 +10,12 @@ against truth). Targets: arrival within 5 cm and 5 degrees on every leg; localis
 5 cm or less on average and 10 cm at most.
 
     homebot bench tour [--seeds 0-4] [--robot hsr|msr1] [--legs 20] [--jsonl]
+    homebot bench tour --world generated:123 --seeds 0 [--oracle-map]
+
+``--world`` (a name, a file or ``generated:SEED``): another home's tour, its legs made from that
+home's rooms and locations by ``sim.worlds.tour`` (every hinged door opened first, each leg to a
+neighbouring room, the last to the operator), on the map ``homebot map build --world W`` cached
+for it (``--oracle-map``: the map rasterised from the world file instead).
 """
 
 from __future__ import annotations
@@ -44,15 +50,36 @@ def _goal(places: Any, to: str) -> tuple[float, float, float]:
 
 
 def run_tour(robot: str = "hsr", seed: int = 0, legs: int = 20, period: float = 0.1, max_time: float = 1500.0,
-             log: Any = None, **backend_options: Any) -> dict[str, Any]:
-    """One tour: per-leg records and the run's outcome. ``legs`` < 20 stops after that many."""
+             log: Any = None, world: str | None = None, use_oracle_map: bool = False,
+             **backend_options: Any) -> dict[str, Any]:
+    """One tour: per-leg records and the run's outcome. ``legs`` < 20 stops after that many.
+    ``world`` other than the apartment: that home's tour (``sim.worlds.tour``), ``legs`` long."""
+    import tempfile
     from engine.clock import SimClock
     from engine.dsl.mission import load, root_node
     from engine.runner import Runner
     from sim.backend import SimBackend
     from skills.navigation.world_data import places
 
-    mf = load(MISSION)
+    tmp = tempfile.TemporaryDirectory()
+    mission = MISSION
+    if world not in (None, "apartment"):
+        from benchmarks._worlds import oracle_map
+        from robots.localisation.maps import world_map_path
+        from sim.worlds.loader import load_world
+        from sim.worlds.tour import tour_mission
+
+        spec = load_world(world, seed=seed)
+        mission = Path(tmp.name) / "tour.yaml"
+        mission.write_text(tour_mission(spec, legs, seed))
+        backend_options["world"] = world
+        if use_oracle_map:
+            backend_options["map"] = oracle_map(spec, Path(tmp.name))
+        elif not (mp := world_map_path(spec.path)) or not mp.is_file():
+            tmp.cleanup()
+            raise SystemExit(f"error: no map for {world} (looked for {mp})\n  hint: homebot map build --world {world}"
+                             " (or --oracle-map)")
+    mf = load(mission)
     root = root_node(mf)
     b = SimBackend(robot=robot, seed=seed, echo=None, **backend_options)
     P = places(b.world_path)
@@ -94,8 +121,9 @@ def run_tour(robot: str = "hsr", seed: int = 0, legs: int = 20, period: float = 
         result = runner.run()
     finally:
         b.close()
+        tmp.cleanup()
     done = len(records) >= legs
-    return {"robot": robot, "seed": seed, "outcome": result.outcome if not done else "succeeded",
+    return {"robot": robot, "seed": seed, "world": world or "apartment", "outcome": result.outcome if not done else "succeeded",
             "reason": result.reason, "legs": records, "log": current["log"], "wall_s": round(time.monotonic() - t0, 1),
             "sim_s": round(result.time, 1)}
 
@@ -121,6 +149,12 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--robot", choices=["hsr", "msr1"], default="hsr")
     ap.add_argument("--legs", type=int, default=20, help="stop after this many legs (default all 20)")
     ap.add_argument("--jsonl", action="store_true", help="one JSON line per leg and per seed")
+    from benchmarks._worlds import add_world_option
+
+    add_world_option(ap)
+    ap.add_argument("--oracle-map", action="store_true",
+                    help="localise and plan on the map rasterised from the world file (ground truth, doors open) "
+                         "instead of the one `homebot map build --world WORLD` cached (not for the apartment)")
     args = ap.parse_args(argv)
     try:
         seeds = _seeds(args.seeds)
@@ -133,7 +167,7 @@ def main(argv: list[str] | None = None) -> int:
     con = Console()
     summaries = []
     for seed in seeds:
-        run = run_tour(args.robot, seed, args.legs)
+        run = run_tour(args.robot, seed, args.legs, world=args.world, use_oracle_map=args.oracle_map)
         s = judge(run, args.legs)
         summaries.append(s)
         if args.jsonl:
@@ -144,7 +178,7 @@ def main(argv: list[str] | None = None) -> int:
             continue
         for line in run["log"][-4:] if run["outcome"] != "succeeded" else []:
             con.print(f"[dim]{line}[/]")
-        t = Table(title=f"tour, {args.robot}, seed {seed}: {run['outcome']} ({run['reason']}), "
+        t = Table(title=f"tour, {args.world}, {args.robot}, seed {seed}: {run['outcome']} ({run['reason']}), "
                         f"{run['sim_s']} s simulated, {run['wall_s']} s wall")
         for c in ("leg", "to", "arrival (cm)", "arrival (deg)", "loc error (cm)", "loc error (deg)", "time (s)"):
             t.add_column(c)
@@ -156,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
         con.print(t)
     if args.jsonl:
         return 0
-    t = Table(title=f"tour, {args.robot}, seeds {args.seeds}: judged by the oracle after every leg")
+    t = Table(title=f"tour, {args.world}, {args.robot}, seeds {args.seeds}: judged by the oracle after every leg")
     for c in ("seed", "legs", "arrival mean / max (cm)", "arrival max (deg)", "loc mean (cm)", "loc max (cm)", "ok"):
         t.add_column(c)
     for s in summaries:

@@ -93,3 +93,29 @@ def test_cli_generate_then_show(tmp_path, capsys) -> None:
     assert (tmp_path / "h.png").stat().st_size > 10_000
     assert main(["world", "generate", "--seed", "1", "--out", str(tmp_path / "h.png")]) == 1
     assert "use a .yaml file name" in capsys.readouterr().err
+
+
+def test_tour_legs_walk_the_doorway_graph_through_every_room(homes, tmp_path) -> None:
+    """The generated tour (``sim.worlds.tour``): every room with a location visited, each leg in a
+    room sharing a doorway with the last, the last leg to the operator; the mission validates."""
+    from engine.dsl.mission import load
+    from sim.worlds.tour import _doorway_graph, _located, tour_legs, tour_mission
+
+    for spec in SEEDS[:8]:
+        _, world = homes[spec]
+        legs = tour_legs(world, 20)
+        assert len(legs) == 20 and legs[-1] == "operator"
+        room = {f.name: f.room for f in world.geometry.furniture}
+        graph, located = _doorway_graph(world), _located(world)
+        assert {room[n] for n in legs[:-1]} == set(located)
+        here = world.room_of(*world.geometry.robot_start[:2])
+        for n in legs[:-1]:
+            assert room[n] in graph[here], (spec, here, n)
+            here = room[n]
+        assert tour_legs(world, 20) == legs  # deterministic
+    path = tmp_path / "tour.yaml"
+    path.write_text(tour_mission(homes[SEEDS[0]][1], 6))
+    mf = load(path)
+    seq = mf.mission.states["legs"].sequence
+    assert [c.params["to"] for c in seq if c.skill == "navigate"][-1] == "operator"
+    assert mf.mission.initial.startswith("open_door_")
