@@ -4,8 +4,9 @@ Each episode: parse the command over the world's vocabulary, stage the world for
 would (:mod:`sim.referee`), build the simulated robot in it, run the command's task queue (every
 task through ``missions/tasks/<kind>.yaml``) to its end or a simulated time limit, and judge it
 from ground truth. One JSON line per episode is written and flushed as the episode ends, so a
-killed run keeps every finished line. Episodes run in worker processes (``--workers K``).
-Not done: ``--cluster`` (Ray) is accepted and refused with a hint.
+killed run keeps every finished line. Episodes run in worker processes (``--workers K``), or as
+Ray tasks with ``--cluster auto|ADDRESS`` (``pip install -e '.[cluster]'``): ``auto`` joins the
+cluster this machine belongs to, or starts a local Ray instance when there is none.
 """
 
 from __future__ import annotations
@@ -24,7 +25,9 @@ examples:
   homebot generate --world apartment -n 10 --seed 1 > cmds.txt
   homebot eval --commands cmds.txt --world apartment --episodes 10 --workers 2 --out results.jsonl
   homebot eval --commands cmds.txt --robot msr1 --episodes 4 --seed 3 --time-limit 300
-  homebot eval gpsr --world apartment --episodes 3       # commands drawn for the world (the GPSR mission)"""
+  homebot eval gpsr --world apartment --episodes 3       # commands drawn for the world (the GPSR mission)
+  homebot eval --commands cmds.txt --world generated:7   # a generated home (homebot world generate)
+  homebot eval --commands cmds.txt --cluster auto        # on Ray: this machine's cluster, else a local one"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -33,12 +36,15 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("mission", nargs="?", metavar="MISSION",
                         help="gpsr: draw commands with `homebot generate` for each episode (instead of --commands)")
     parser.add_argument("--commands", metavar="FILE", help="one command a line; episode i runs line i (cycled)")
-    parser.add_argument("--world", default="apartment", metavar="NAME", help="world name or .yaml file (default apartment)")
+    parser.add_argument("--world", default="apartment", metavar="NAME",
+                        help="world name, .yaml file or generated:SEED (a generated home); default apartment")
     parser.add_argument("--robot", default="hsr", choices=("hsr", "msr1"), help="robot (default hsr)")
     parser.add_argument("--episodes", type=int, default=None, metavar="N", help="episodes (default: one per command)")
     parser.add_argument("--seed", type=int, default=0, metavar="S", help="seed of the first episode; episode i uses S+i")
     parser.add_argument("--workers", type=int, default=1, metavar="K", help="worker processes (default 1)")
-    parser.add_argument("--cluster", metavar="auto|ADDRESS", help="run on Ray (not done yet: refused)")
+    parser.add_argument("--cluster", metavar="auto|ADDRESS",
+                        help="run the episodes as Ray tasks: auto (this machine's cluster, else a local instance) or a "
+                             "cluster address such as ray://head:10001 (pip install -e '.[cluster]')")
     parser.add_argument("--out", default="results.jsonl", metavar="FILE", help="JSON Lines results (default results.jsonl)")
     parser.add_argument("--record-failures", metavar="DIR", help="write each failed episode's trace to DIR")
     parser.add_argument("--time-limit", type=float, default=600.0, metavar="S",
@@ -96,7 +102,7 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
     from engine.task_queue import TaskQueue
     from engine.trace import Tracer
     from sim.backend import SimBackend
-    from sim.referee import Truth, judge
+    from sim.referee import Truth, judge, move_person
 
     doors = [] if any(t.kind in ("open_door", "close_door") for t in tasks) else [
         d["name"] for d in st.data["floorplan"].get("doorways", []) if d.get("door") and d.get("name")]
@@ -114,6 +120,7 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
         seen = [0]
 
         last_active: dict[str, str] = {}
+        moved: set[int] = set()
 
         def snap(info: Any) -> None:
             for path in (info.active if info is not None else []):
@@ -121,6 +128,10 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
                 if len(parts) > 1:
                     last_active[parts[1]] = path
             n = len(queue.records)
+            for k, (at, who, pose) in enumerate(st.moves):  # a person met before walks on (the referee moves them)
+                if at <= n and k not in moved:
+                    moved.add(k)
+                    move_person(backend, who, pose)
             while seen[0] < n:
                 snapshots[seen[0]] = {"robot": truth.robot(),
                                       "objects": {o: truth.obj(o) for o in backend.world.objects},
@@ -191,6 +202,40 @@ def summary(lines: list[dict]) -> tuple[dict[str, list[int]], Counter]:
     return dict(per), reasons
 
 
+def _ray(address: str) -> Any:
+    """The ``ray`` module, connected to ``address`` (``auto``: the machine's cluster, else a new local one)."""
+    from engine.errors import HomebotError
+
+    try:
+        import ray
+    except ImportError:
+        raise HomebotError("--cluster needs Ray, which is not installed", hint="pip install -e '.[cluster]'") from None
+    if ray.is_initialized():
+        return ray
+    try:
+        ray.init(address=address, log_to_driver=False)
+    except (ConnectionError, RuntimeError, ValueError) as exc:
+        if address != "auto":
+            raise HomebotError(f"cannot reach the Ray cluster at {address!r}: {exc}",
+                               hint="ray status on the head node; or --cluster auto for a local instance") from None
+        import os
+
+        root = str(Path(__file__).resolve().parents[1])  # workers import homebot as this process does
+        path = os.pathsep.join(x for x in (root, os.environ.get("PYTHONPATH")) if x)
+        ray.init(include_dashboard=False, log_to_driver=False, runtime_env={"env_vars": {"PYTHONPATH": path}})
+    return ray
+
+
+def on_ray(jobs: list[dict], address: str) -> Any:
+    """The episodes' lines as Ray tasks finish (one CPU each), in the order they finish."""
+    ray = _ray(address)
+    remote = ray.remote(num_cpus=1, max_retries=0)(episode)
+    pending = [remote.remote(job) for job in jobs]
+    while pending:
+        ready, pending = ray.wait(pending, num_returns=1)
+        yield ray.get(ready[0])
+
+
 def run(args: argparse.Namespace) -> int:
     from rich.console import Console
     from rich.progress import Progress
@@ -198,8 +243,6 @@ def run(args: argparse.Namespace) -> int:
 
     from engine.errors import HomebotError
 
-    if args.cluster:
-        raise HomebotError("--cluster (Ray) is not done yet", hint="run locally with --workers K")
     if args.workers < 1 or (args.episodes is not None and args.episodes < 0):
         raise HomebotError("--workers takes a number >= 1 and --episodes >= 0", hint="e.g. --workers 2 --episodes 10")
     jobs = _jobs(args)
@@ -214,7 +257,10 @@ def run(args: argparse.Namespace) -> int:
             done.append(line)
             progress.advance(bar)
 
-        if args.workers == 1:
+        if args.cluster:
+            for line in on_ray(jobs, args.cluster):
+                emit(line)
+        elif args.workers == 1:
             for job in jobs:
                 emit(episode(job))
         else:

@@ -58,6 +58,10 @@ class Stage:
         self.source = source
         self.objects: dict[str, str] = {}  # object -> location it was put on
         self.people: dict[str, dict] = {}  # name -> its person entry
+        # (top-level task index, name, [x, y, yaw_deg]): a person met before walks to the next place
+        # the command names ("meet Robin at the coat rack then locate them in the living room"): the
+        # referee moves them when that task starts, as one asks a volunteer to go there
+        self.moves: list[tuple[int, str, list[float]]] = []
 
     def write(self, folder: Path) -> Path:
         path = folder / f"{self.source.stem}.yaml"  # same stem: the world's map is found by it
@@ -100,9 +104,12 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
     people = d.get("people", [])
     used: set[str] = set()
     place_of: dict[str, str] = {}
-    for kind, args in _steps(tasks):
+    top = _top_index(tasks)
+    last_nav = -1
+    for j, (kind, args) in enumerate(_steps(tasks)):
         if kind == "navigate" and isinstance(args.get("to"), str) and not _ref(args["to"]):
             place_of["last"] = args["to"]
+            last_nav = top[j]
         if kind == "find_object":
             name = args.get("object")
             if _ref(name):
@@ -132,6 +139,10 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
                 continue
             if where not in locs and where not in rooms:
                 raise Unstageable(f"the world has no place {where!r}")
+            if name and name in st.people:  # met before: they walk on to this place when the robot heads there
+                x, y, yaw = _person_spot(d, where, rng)
+                st.moves.append((last_nav if last_nav >= 0 else top[j], name, [x, y, yaw]))
+                continue
             free = [p for p in people if p["name"] not in used]
             if not free:
                 raise Unstageable("the world has too few people for this command")
@@ -159,6 +170,26 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
                 p["clothing"] = cl
             st.people[p["name"]] = p
     return st
+
+
+def _top_index(tasks: list[Any]) -> list[int]:
+    """For each step of :func:`_steps`, the index of the top-level task it belongs to."""
+    out: list[int] = []
+    for i, t in enumerate(tasks):
+        kind, args = (t.kind, dict(t.args)) if hasattr(t, "kind") else (t["kind"], dict(t.get("args", {})))
+        out.append(i)
+        if kind == "for_each":
+            out += [i] * len(_steps(args.get("do", [])))
+    return out
+
+
+def move_person(backend: Any, name: str, pose: list[float]) -> None:
+    """Put a person (standing, still) at ``pose`` [x, y, yaw_deg]: the referee's relocation of a volunteer."""
+    agents = getattr(backend, "agents", None)
+    pbp = backend.world.people.get(name)
+    if agents is None or pbp is None:
+        return
+    agents._move(name, pose[0], pose[1], math.radians(pose[2]))
 
 
 def _person_spot(d: dict, where: str, rng: random.Random) -> tuple[float, float, float]:

@@ -65,3 +65,13 @@ def test_an_episode_line_has_exactly_the_issue_fields_and_says_why_it_did_not_ru
     assert bad["outcome"] == "not_understood" and list(bad) == FIELDS
     per, reasons = summary([line, bad])
     assert per["navigate"] == [1, 0] and sum(reasons.values()) == 2
+
+
+def test_a_person_met_before_walks_on_to_the_next_place_named() -> None:
+    st = stage(WORLD, tasks_of("meet Robin at the coat rack then locate them in the living room"), seed=200)
+    robin = st.people["Robin"]
+    assert robin["room"] == "hallway"  # met at the coat rack first
+    ((at, who, pose),) = st.moves
+    tasks = tasks_of("meet Robin at the coat rack then locate them in the living room")
+    assert who == "Robin" and tasks[at].kind == "navigate" and tasks[at].args["to"] == "living room"
+    assert 3.5 <= pose[0] <= 10.0 and 4.5 <= pose[1] <= 9.0  # a spot in the living room
