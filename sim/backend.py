@@ -208,7 +208,7 @@ class SimBackend:
         """The occupancy grid the robot localises in, or None (dead reckoning) when there is none."""
         if self.map_path is None or not self.map_path.is_file():
             return None
-        from skills.navigation.mapio import load_map  # the map_server format's reader
+        from robots.localisation.maps import load_map  # the map_server format's reader (sim never imports skills)
 
         return load_map(self.map_path)
 

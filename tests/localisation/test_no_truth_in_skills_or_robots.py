@@ -60,3 +60,16 @@ def test_the_scan_sees_what_it_should(tmp_path):
 def test_no_pybullet_sim_or_oracle(package):
     found = [v for p in _modules() if p.relative_to(ROOT).parts[0] == package for v in _violations(p)]
     assert found == [], "\n".join(found)
+
+
+def test_the_sim_backend_reads_maps_without_the_skills():
+    """``sim`` implements the HAL below the skills (DESIGN.md): its backend reads the robot's map
+    through ``robots.localisation.maps``, not ``skills.navigation.mapio`` (which re-exports it)."""
+    tree = ast.parse((ROOT / "sim" / "backend.py").read_text(encoding="utf-8"))
+    found = [f"sim/backend.py:{n.lineno}: imports {n.module}" for n in ast.walk(tree)
+             if isinstance(n, ast.ImportFrom) and n.module and n.module.startswith("skills.navigation")]
+    assert found == [], "\n".join(found)
+    from robots.localisation import maps
+    from skills.navigation import mapio
+
+    assert mapio.load_map is maps.load_map and mapio.save_map is maps.save_map
