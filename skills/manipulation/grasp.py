@@ -115,7 +115,7 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
                 await body.wait(robot.suction.command(False), 2.0)
                 return await _abort(sk, body, grip, "no vacuum built up on the nozzle")
         else:
-            await body.shift([0.0, 0.0, 0.004], speed=0.02)
+            await body.shift([0.0, 0.0, p.ease_off], speed=0.02)
     elif grip.base_advance:
         # 4.3.3: the arm stays stretched, the base brings it in; the wrist guards the advance
         await sk.sleep(0.2)

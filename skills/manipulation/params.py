@@ -41,6 +41,10 @@ class MotionParams:
     pregrasp: float = 0.10
     """Distance the hand starts behind (or above) its grasp pose."""
     shoulder_height: float = 0.34
+    ease_off: float = 0.004
+    """How far a vertical grasp rises after the finger tips felt the support, before closing (the
+    HSR's fingers swing down as they close; the MSR-1's parallel fingers do not, and its finger
+    ends reach 6 mm below the tip midpoint: a 5 mm spoon handle needs them almost on the table)."""
     chest_height: float = 1.0
     """Where a hand-over holds the object (section 4.3, 'handing over')."""
 
@@ -49,7 +53,7 @@ PARAMS: dict[str, MotionParams] = {
     "hsr": MotionParams(high_min=0.673, low_max=0.34, tip_depth=0.05, base_clearance=0.25, effort=10.0,
                         min_gap=0.006, min_load=0.2, grip_clearance=0.06, shoulder_height=0.34, chest_height=0.95, lever_arc_deg=55.0),
     "msr1": MotionParams(high_min=0.70, low_max=0.55, tip_depth=0.055, base_clearance=0.39, effort=30.0,
-                         min_gap=0.006, min_load=0.2, grip_clearance=0.095, shoulder_height=0.64, chest_height=1.0),
+                         min_gap=0.006, min_load=0.2, grip_clearance=0.095, shoulder_height=0.64, chest_height=1.0, ease_off=0.001),
 }
 
 

@@ -63,11 +63,21 @@ def measure_object(image: Any, hint: np.ndarray, radius: float = 0.11, viewer: n
     P = cloud(image, hint, radius + 0.35)
     if len(P) < 50:
         return None
-    plane = support_height(P[np.hypot(P[:, 0] - hint[0], P[:, 1] - hint[1]) < radius + 0.35], hint[2] + 0.005)
+    # the support: the densest level at most 30 cm under the hint (an object's middle is never
+    # higher above its support); a wrist camera looking down past a low table's front sees more
+    # floor than table top, and the densest level overall would be the floor
+    Q = P[np.hypot(P[:, 0] - hint[0], P[:, 1] - hint[1]) < radius + 0.35]
+    plane = support_height(Q[Q[:, 2] > hint[2] - 0.3], hint[2] + 0.005) if hint[2] > 0.3 else None
+    if plane is None:
+        plane = support_height(Q, hint[2] + 0.005)
     if plane is None:
         return None
     near = np.hypot(P[:, 0] - hint[0], P[:, 1] - hint[1]) < radius
     obj = P[near & (P[:, 2] > plane + 0.004) & (P[:, 2] < plane + 0.5)]
+    if len(obj) < 8:
+        # a thin, flat thing (a postcard, 3 mm): only a millimetre band over the support's level
+        # tells it apart (the support's own points lie within +-2 mm of it)
+        obj = P[near & (P[:, 2] > plane + 0.002) & (P[:, 2] < plane + 0.02)]
     if len(obj) < 8:
         return None
     # keep the connected blob nearest the hint: 1 cm cells of the top view, 8-connected
