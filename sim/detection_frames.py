@@ -2,7 +2,8 @@
 
 For a world seed (placement jitter the training set never saw), every location that carries
 objects is looked at from its approach pose, at the HSR head's height, towards the surface the
-objects stand on, with a seeded jitter of position, height and aim. The truth boxes come from the
+objects stand on (into a sink's basin from closer and higher: :data:`LOOK_INTO`), with a seeded
+jitter of position, height and aim. The truth boxes come from the
 renderer's segmentation (this is scoring, so the oracle is fair): the tight box of each object's
 visible pixels. An object with fewer than ``min_pixels`` visible pixels is *difficult* (PASCAL
 VOC's term): a detection of it is neither a hit nor a false alarm, and missing it costs nothing,
@@ -27,6 +28,13 @@ from sim.sensors import load_renderer, render
 from sim.studio import HEAD_CAMERA, look_at
 from sim.world import SimWorld, quiet_stdout
 from sim.worlds.loader import load_world
+
+
+LOOK_INTO = {"sink"}
+"""Furniture whose objects lie in an open-topped recess: from the approach pose at ordinary head height
+the sink's rim hides the whole floor of its 18 cm deep basin (the cutlery there had 0 visible pixels
+in every such frame), so these are looked at as the robot must to see anything there: stepped up to
+the front, the head at its highest (1.28-1.38 m), looking down into it."""
 
 
 @dataclass
@@ -67,7 +75,7 @@ def eval_frames(world_name: str, seeds: list[int], frames_per_location: int = 2,
                 if f is None or f.approach is None:
                     continue
                 for _ in range(frames_per_location):
-                    T = _view(f.approach, objs, rng)
+                    T = _view(f.approach, objs, rng, lean_in=f.kind in LOOK_INTO)
                     rgb, depth, seg = render(pc, T, K, 0.1, 10.0, renderer, True)
                     if noise:
                         depth = DepthNoise().apply(depth, rgb, K.fx, (0.2, 5.0), rng)
@@ -80,12 +88,15 @@ def eval_frames(world_name: str, seeds: list[int], frames_per_location: int = 2,
                 pc.disconnect()
 
 
-def _view(approach, objs, rng: np.random.Generator) -> np.ndarray:  # type: ignore[no-untyped-def]
+def _view(approach, objs, rng: np.random.Generator, lean_in: bool = False) -> np.ndarray:  # type: ignore[no-untyped-def]
     ax, ay, ayaw = approach
     yaw = math.radians(ayaw)
-    back = rng.uniform(0.0, 0.4)
+    if lean_in:  # stepped 15-25 cm past the approach pose (the base still clear of the front), head at its highest
+        back, height = rng.uniform(-0.25, -0.15), rng.uniform(1.28, 1.38)
+    else:
+        back, height = rng.uniform(0.0, 0.4), rng.uniform(0.95, 1.25)
     eye = np.array([ax - back * math.cos(yaw) + rng.normal(0, 0.05), ay - back * math.sin(yaw) + rng.normal(0, 0.05),
-                    rng.uniform(0.95, 1.25)])
+                    height])
     centre = np.mean([[o.x, o.y, o.z] for o in objs], axis=0)
     target = centre + np.array([*rng.normal(0, 0.08, 2), 0.05])
     return look_at(eye, target)

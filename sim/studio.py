@@ -156,18 +156,24 @@ class RoomCamera:
         with contextlib.suppress(Exception), quiet_stdout():
             self.pc.disconnect()
 
-    def _approach_view(self, rng: np.random.Generator) -> np.ndarray:
-        """From a location's approach pose (jittered), at head height, looking at one of its surfaces."""
+    def _approach_view(self, rng: np.random.Generator, lean_in: float = 0.2) -> np.ndarray:
+        """From a location's approach pose (jittered), at head height, looking at one of its surfaces;
+        a ``lean_in`` share of them from closer and higher, looking down into it."""
         furniture = [f for f in self.spec.geometry.furniture if f.approach is not None and f.name in self.spec.pieces]
         f = furniture[rng.integers(len(furniture))]
         piece = self.spec.pieces[f.name]
         surf = list(piece.surfaces.values())
         ax, ay, ayaw = f.approach
         ax, ay = ax + rng.normal(0, 0.15), ay + rng.normal(0, 0.15)
-        back = rng.uniform(-0.1, 0.6)  # sometimes from further back
+        if rng.random() < lean_in:
+            # stepped up to the front with the head at its highest, looking down: how the robot sees
+            # into a sink's basin (from the approach pose its rim hides the basin's floor)
+            back, height = rng.uniform(-0.3, -0.12), rng.uniform(1.22, 1.4)
+        else:
+            back, height = rng.uniform(-0.1, 0.6), rng.uniform(0.85, 1.35)  # sometimes from further back
         ax -= back * math.cos(math.radians(ayaw))
         ay -= back * math.sin(math.radians(ayaw))
-        eye = np.array([ax, ay, rng.uniform(0.85, 1.35)])
+        eye = np.array([ax, ay, height])
         if surf:
             s = surf[rng.integers(len(surf))]
             target = np.array(s.center, float) + np.array([*rng.normal(0, 0.1, 2), 0.05])

@@ -37,7 +37,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     t.add_argument("--data", required=True, help="data set directory (with data.yaml) or the data.yaml itself")
     t.add_argument("--out", required=True, help="ONNX file to write (a .yaml of class names is written beside it)")
     t.add_argument("--minutes", type=float, default=14.0, help="wall-clock training budget (default 14)")
-    t.add_argument("--batch", type=int, default=16, help="crops per step (default 16)")
+    t.add_argument("--batch", type=int, default=12, help="crops per step (default 12)")
     t.add_argument("--lr", type=float, default=2e-3, help="peak learning rate (default 0.002)")
     t.add_argument("--width", type=int, default=24, help="base channel width of the network (default 24)")
     t.add_argument("--seed", type=int, default=0, help="random seed (default 0)")

@@ -5,8 +5,10 @@ this module: the robot runs the exported ONNX file with OpenCV (:mod:`.centernet
 
 Training follows CenterNet: a Gaussian peak per object on its class heatmap (radius from the box
 size), the penalty-reduced focal loss on the heatmaps, L1 on log size and centre offset at the
-peaks. Random 128 x 160 crops of the images shrunk to 320 x 240 keep a step cheap (the net is fully
-convolutional, so it runs on whole frames afterwards); AdamW with a cosine learning rate, for a
+peaks. Random 160 x 192 crops of the images shrunk to 320 x 240 (half of them zoomed by 0.8-1.25)
+keep a step cheap (the net is fully convolutional, so it runs on whole frames afterwards); an object
+the crop cuts mostly away is ignored (no positive, no background loss over it) rather than taught
+as background, which made large boxes (cereal) the ones least often found; AdamW with a cosine learning rate, for a
 wall-clock budget (``--minutes``) rather than a number of epochs, since the machine's speed is what
 is fixed. The run is deterministic for a seed on one thread count.
 """
@@ -26,13 +28,15 @@ import yaml
 from engine.errors import HomebotError
 from skills.perception.detectors.net import INPUT_HW, STRIDE
 
-CROP = (128, 160)  # h, w of a crop of the half-size frame
+CROP = (160, 192)  # h, w of a crop of the half-size frame (a cereal box near the robot is 95 px tall there)
+SCALE = (0.8, 1.25)  # random zoom of half the crops (CenterNet's scale augmentation, narrowed: sizes are physical)
 
 
 @dataclass
 class Sample:
     jpeg: bytes
     boxes: np.ndarray  # (n, 5): class, x0, y0, x1, y1 in pixels
+    half: np.ndarray | None = None  # the decoded half-size RGB frame, cached on first use (4000 are 0.9 GB)
 
 
 def read_yolo(data_yaml: Path, split: str) -> tuple[list[str], list[Sample]]:
@@ -71,9 +75,15 @@ def gaussian_radius(h: float, w: float, min_overlap: float = 0.7) -> float:
     return max(0.0, min(r1, r2, r3))
 
 
-def targets(boxes: np.ndarray, n_classes: int, out_h: int, out_w: int, max_objects: int = 32):  # type: ignore[no-untyped-def]
-    """Heatmap (C, H, W), and per object: cell index, log size (2), offset (2), mask."""
+def targets(boxes: np.ndarray, n_classes: int, out_h: int, out_w: int, max_objects: int = 32,  # type: ignore[no-untyped-def]
+            ignore: np.ndarray | None = None):
+    """Heatmap (C, H, W), and per object: cell index, log size (2), offset (2), mask; and the weight
+    (H, W) of the heatmaps' negative term: 0 inside the ``ignore`` boxes (objects the crop cut
+    mostly away: not a positive, but not background either), 1 elsewhere."""
     heat = np.zeros((n_classes, out_h, out_w), np.float32)
+    weight = np.ones((out_h, out_w), np.float32)
+    for x0, y0, x1, y1 in (ignore if ignore is not None else ()):
+        weight[max(0, int(y0 / STRIDE)):int(math.ceil(y1 / STRIDE)), max(0, int(x0 / STRIDE)):int(math.ceil(x1 / STRIDE))] = 0.0
     ind = np.zeros(max_objects, np.int64)
     size = np.zeros((max_objects, 2), np.float32)
     off = np.zeros((max_objects, 2), np.float32)
@@ -91,16 +101,24 @@ def targets(boxes: np.ndarray, n_classes: int, out_h: int, out_w: int, max_objec
         size[k] = (math.log(max(bw, 0.1)), math.log(max(bh, 0.1)))
         off[k] = (cx - ix, cy - iy)
         mask[k] = 1.0
-    return heat, ind, size, off, mask
+    return heat, ind, size, off, mask, weight
 
 
-def _crop(sample: Sample, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    img = cv2.imdecode(np.frombuffer(sample.jpeg, np.uint8), cv2.IMREAD_COLOR)
-    img = cv2.resize(img, (INPUT_HW[1], INPUT_HW[0]), interpolation=cv2.INTER_AREA)[:, :, ::-1]  # as at run time
+def _crop(sample: Sample, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """A training crop, its boxes (class, x0, y0, x1, y1) and the boxes to ignore (x0, y0, x1, y1)."""
+    if sample.half is None:
+        img = cv2.imdecode(np.frombuffer(sample.jpeg, np.uint8), cv2.IMREAD_COLOR)
+        sample.half = np.ascontiguousarray(cv2.resize(img, (INPUT_HW[1], INPUT_HW[0]), interpolation=cv2.INTER_AREA)[:, :, ::-1])  # as at run time
+    img = sample.half
+    boxes = sample.boxes.copy()
+    boxes[:, 1:] *= img.shape[1] / 640.0  # labels are in full-frame pixels
+    if rng.random() < 0.5:
+        s = float(np.exp(rng.uniform(math.log(SCALE[0]), math.log(SCALE[1]))))
+        img = cv2.resize(img, (int(round(img.shape[1] * s)), int(round(img.shape[0] * s))),
+                         interpolation=cv2.INTER_AREA if s < 1 else cv2.INTER_LINEAR)
+        boxes[:, 1:] *= s
     h, w = img.shape[:2]
     ch, cw = CROP
-    boxes = sample.boxes.copy()
-    boxes[:, 1:] *= w / 640.0  # labels are in full-frame pixels
     if len(boxes) and rng.random() < 0.8:  # centre the crop near an object most of the time
         b = boxes[int(rng.integers(len(boxes)))]
         cx, cy = (b[1] + b[3]) / 2 + rng.uniform(-cw / 3, cw / 3), (b[2] + b[4]) / 2 + rng.uniform(-ch / 3, ch / 3)
@@ -108,18 +126,20 @@ def _crop(sample: Sample, rng: np.random.Generator) -> tuple[np.ndarray, np.ndar
     else:
         x0, y0 = int(rng.integers(0, w - cw + 1)), int(rng.integers(0, h - ch + 1))
     crop = img[y0:y0 + ch, x0:x0 + cw]
-    out = []
+    out, ignore = [], []
     for c, bx0, by0, bx1, by1 in boxes:
         nx0, ny0, nx1, ny1 = max(bx0 - x0, 0), max(by0 - y0, 0), min(bx1 - x0, cw), min(by1 - y0, ch)
         if nx1 - nx0 < 2 or ny1 - ny0 < 2:
             continue
         if (nx1 - nx0) * (ny1 - ny0) < 0.4 * (bx1 - bx0) * (by1 - by0):
-            continue  # mostly cut away: neither a positive nor a clean negative, drop the label
+            ignore.append((nx0, ny0, nx1, ny1))  # mostly cut away: neither a positive nor a clean negative
+            continue
         out.append((c, nx0, ny0, nx1, ny1))
-    return np.ascontiguousarray(crop), np.array(out, np.float32).reshape(-1, 5)
+    return (np.ascontiguousarray(crop), np.array(out, np.float32).reshape(-1, 5),
+            np.array(ignore, np.float32).reshape(-1, 4))
 
 
-def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 16, lr: float = 2e-3, width: int = 24,
+def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr: float = 2e-3, width: int = 24,
           seed: int = 0, threads: int | None = None, progress: Callable[[dict], None] | None = None,
           init: Path | None = None) -> dict:
     """Train for ``minutes`` of wall clock, export ``out`` (.onnx) and a ``.yaml`` of names beside it.
@@ -156,21 +176,24 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 16, lr
         frac = elapsed / budget
         for g in opt.param_groups:  # warm-up then cosine, on the clock
             g["lr"] = lr * min(1.0, (step + 1) / 50) * (0.5 * (1 + math.cos(math.pi * frac)) * 0.97 + 0.03)
-        imgs, heats, inds, sizes, offs, masks = [], [], [], [], [], []
+        imgs, heats, inds, sizes, offs, masks, weights = [], [], [], [], [], [], []
         for _ in range(batch):
             s = samples[int(rng.integers(len(samples)))]
-            img, boxes = _crop(s, rng)
+            img, boxes, ignore = _crop(s, rng)
             if rng.random() < 0.5:
                 img = img[:, ::-1]
                 boxes = boxes.copy()
                 boxes[:, [1, 3]] = CROP[1] - boxes[:, [3, 1]]
-            h, i, sz, of, m = targets(boxes, n_classes, oh, ow)
+                ignore = ignore.copy()
+                ignore[:, [0, 2]] = CROP[1] - ignore[:, [2, 0]]
+            h, i, sz, of, m, wt = targets(boxes, n_classes, oh, ow, ignore=ignore)
             imgs.append(np.ascontiguousarray(img.transpose(2, 0, 1)))
-            heats.append(h); inds.append(i); sizes.append(sz); offs.append(of); masks.append(m)
+            heats.append(h); inds.append(i); sizes.append(sz); offs.append(of); masks.append(m); weights.append(wt)
         x = torch.from_numpy(np.stack(imgs)).float()
         y = model(x)
         loss, parts = _loss(torch, y, n_classes, torch.from_numpy(np.stack(heats)), torch.from_numpy(np.stack(inds)),
-                            torch.from_numpy(np.stack(sizes)), torch.from_numpy(np.stack(offs)), torch.from_numpy(np.stack(masks)))
+                            torch.from_numpy(np.stack(sizes)), torch.from_numpy(np.stack(offs)), torch.from_numpy(np.stack(masks)),
+                            torch.from_numpy(np.stack(weights)))
         opt.zero_grad()
         loss.backward()
         torch.nn.utils.clip_grad_norm_(model.parameters(), 10.0)
@@ -187,10 +210,12 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 16, lr
             "bytes": Path(out).stat().st_size}
 
 
-def _loss(torch, y, n_classes, heat, ind, size, off, mask):  # type: ignore[no-untyped-def]
+def _loss(torch, y, n_classes, heat, ind, size, off, mask, weight=None):  # type: ignore[no-untyped-def]
     pred = y[:, :n_classes].clamp(1e-4, 1 - 1e-4)
     pos = heat.eq(1).float()
     neg = 1 - pos
+    if weight is not None:
+        neg = neg * weight.unsqueeze(1)
     pos_loss = (torch.log(pred) * (1 - pred) ** 2 * pos).sum()
     neg_loss = (torch.log(1 - pred) * pred ** 2 * (1 - heat) ** 4 * neg).sum()
     n_pos = pos.sum().clamp(min=1.0)
