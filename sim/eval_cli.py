@@ -25,7 +25,8 @@ examples:
   homebot generate --world apartment -n 10 --seed 1 > cmds.txt
   homebot eval --commands cmds.txt --world apartment --episodes 10 --workers 2 --out results.jsonl
   homebot eval --commands cmds.txt --robot msr1 --episodes 4 --seed 3 --time-limit 300
-  homebot eval gpsr --world apartment --episodes 3       # commands drawn for the world (the GPSR mission)
+  homebot eval gpsr --world apartment --episodes 3       # three commands drawn for the world per episode
+  homebot eval bring_me --episodes 2 --seed 1            # a competition mission, scored per item
   homebot eval --commands cmds.txt --world generated:7   # a generated home (homebot world generate)
   homebot eval --commands cmds.txt --cluster auto        # on Ray: this machine's cluster, else a local one"""
 
@@ -34,7 +35,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.epilog = EXAMPLES
     parser.add_argument("mission", nargs="?", metavar="MISSION",
-                        help="gpsr: draw commands with `homebot generate` for each episode (instead of --commands)")
+                        help="a competition mission instead of --commands: gpsr (three commands drawn for the world per "
+                             "episode), egpsr, storing_groceries, clean_the_table, receptionist, carry_my_luggage, bring_me, "
+                             "tidy_up_here; each episode is staged and scored by its rulebook's sheet")
     parser.add_argument("--commands", metavar="FILE", help="one command a line; episode i runs line i (cycled)")
     parser.add_argument("--world", default="apartment", metavar="NAME",
                         help="world name, .yaml file or generated:SEED (a generated home); default apartment")
@@ -64,6 +67,11 @@ def _failure(records: list[Any], last_active: dict[str, str], said: list[str]) -
 def episode(job: dict) -> dict:
     """One episode, in whatever process runs it: returns its JSON line (a dict)."""
     import tempfile
+
+    if job.get("mission"):
+        from sim.competitions import episode as mission_episode
+
+        return mission_episode(job)
 
     from engine.language.understand import front_end
     from sim.referee import Unstageable, stage
@@ -176,12 +184,17 @@ def _jobs(args: argparse.Namespace) -> list[dict]:
         lines = [ln.strip() for ln in p.read_text(encoding="utf-8", errors="replace").splitlines() if ln.strip() and not ln.startswith("#")]
         if not lines:
             raise HomebotError(f"{args.commands}: no commands in the file", hint="one command a line")
-    elif args.mission == "gpsr":
-        from sim.generate_cli import draw
+    elif args.mission:
+        from engine.registry import unknown_name_hint
+        from sim.competitions import MISSION_NAMES
 
-        lines = [c["sentence"] for c in draw(args.world, args.episodes or 3, args.seed, "both")]
+        if args.mission not in MISSION_NAMES:
+            raise HomebotError(f"no competition mission {args.mission!r}",
+                               hint=unknown_name_hint(args.mission, set(MISSION_NAMES), "missions"))
+        return [{"mission": args.mission, "sentence": args.mission, "seed": args.seed + i, "robot": args.robot, "world": args.world,
+                 "time_limit": args.time_limit, "record": args.record_failures} for i in range(args.episodes or 1)]
     else:
-        raise HomebotError("give --commands FILE or the mission gpsr" + (f" (not {args.mission!r})" if args.mission else ""),
+        raise HomebotError("give --commands FILE or a competition mission",
                            hint="homebot eval --commands cmds.txt, or homebot eval gpsr --episodes 3")
     n = args.episodes if args.episodes is not None else len(lines)
     return [{"sentence": lines[i % len(lines)], "seed": args.seed + i, "robot": args.robot, "world": args.world,
@@ -271,12 +284,17 @@ def run(args: argparse.Namespace) -> int:
                     emit(line)
     per, reasons = summary(done)
     table = Table(title=f"{len(done)} episodes, robot {args.robot}, world {args.world}")
-    for col in ("task kind", "episodes", "succeeded", "rate"):
+    for col in ("task kind" if not args.mission else "mission", "episodes", "succeeded", "rate", "mean score"):
         table.add_column(col)
+
+    def mean_score(kind: str | None) -> str:
+        got = [ln["score"] for ln in done if kind is None or kind in {t.split("(")[0] for t in ln["tasks"]}]
+        return f"{100 * sum(got) / len(got):.0f} % of max" if got else "-"
+
     for k, (n, s) in sorted(per.items()):
-        table.add_row(k, str(n), str(s), f"{100 * s / n:.0f} %")
+        table.add_row(k, str(n), str(s), f"{100 * s / n:.0f} %", mean_score(k))
     ok = sum(ln["success"] for ln in done)
-    table.add_row("all", str(len(done)), str(ok), f"{100 * ok / max(len(done), 1):.0f} %")
+    table.add_row("all", str(len(done)), str(ok), f"{100 * ok / max(len(done), 1):.0f} %", mean_score(None))
     console.print(table)
     for reason, n in reasons.most_common(5):
         console.print(f"  {n} x {reason}", markup=False)

@@ -11,7 +11,9 @@ after a short delay - the robot never reads an agent. What they do:
 - walk behind the robot when it says "follow me", keeping ~1 m and stopping when it stops;
 - walk to a room (through the doorways) when the robot says it will follow them "to the <room>";
 - take an object held out to them ("Please take it"): once the hand opens, the object nearest
-  their hand goes into it and moves with them.
+  their hand goes into it and moves with them;
+- say what they want done when asked ("What can I do for you?" -> their ``request``, set by the
+  episode for a person raising a hand in EGPSR) and which bag to carry ("Which bag ...?").
 
 The episode (the referee, :mod:`sim.referee`) sets what they want, their question and their
 gesture; everything they do is kinematic (their bodies are moved, not simulated).
@@ -54,6 +56,7 @@ class PersonAgent:
     holding: str | None = None
     asked: list[str] = field(default_factory=list)
     said: list[str] = field(default_factory=list)
+    request: str | None = None  # what they ask the robot to do (EGPSR), when the episode gives one
 
 
 class PeopleAgents:
@@ -115,6 +118,10 @@ class PeopleAgents:
         delay = max(0.0, t_end - self.b.time) + REPLY_DELAY
         if "your name" in low:
             self.say(a, f"My name is {a.name}.", delay)
+        elif "what can i do for you" in low:
+            self.say(a, f"Please {a.request}." if a.request else "Nothing, thank you.", delay)
+        elif "which bag" in low:
+            self.say(a, f"I want the {a.wants}.", delay)
         elif "would you like" in low or "drink" in low and "?" in low:
             self.say(a, f"I would like a {a.wants}.", delay)
         elif "question" in low and ("ask" in low or "please" in low):

@@ -132,6 +132,17 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
                 d["placements"] = [p for p in d.get("placements", []) if p.get("object") != name]
                 d["placements"].append({"object": name, "location": spot})
                 st.objects[name] = spot
+        if kind == "describe" and args.get("category") and isinstance(args.get("where"), str) and not _ref(args["where"]):
+            # "the three biggest dishes on the hallway cabinet": that many of the category are put there
+            c = cats.get(args["category"])
+            spot = open_spot(args["where"])
+            members = sorted(n for n, o in objects.items() if c is not None and o.get("category") == c.get("plural"))
+            already = [pl["object"] for pl in d.get("placements", []) if pl.get("location") == spot and pl["object"] in members]
+            want = {"two": 2, "three": 3, "2": 2, "3": 3}.get(str(args.get("count")), 2)
+            for name in rng.sample([m for m in members if m not in already], max(0, min(want - len(already), len(members) - len(already)))):
+                d["placements"] = [q for q in d.get("placements", []) if q.get("object") != name]
+                d["placements"].append({"object": name, "location": spot})
+                st.objects[name] = spot
         if kind in ("find_person", "guide", "follow") and kind == "find_person":
             name = args.get("name")
             where = args.get("where") if isinstance(args.get("where"), str) else place_of.get("last")

@@ -1,10 +1,13 @@
 # yaml-language-server: $schema=../homebot.schema.json
 # RoboCup@Home Clean the Table (simplified): take the dishes from the kitchen table to the sink,
 # one at a time, until none is found. The dishwasher of the rulebook is the sink in the simulated
-# home; the rulebook's points per item (from the world's truth) are not scored yet.
+# home. Scored per item from the world's truth: `homebot eval clean_the_table` (sim/competitions.py).
 version: 1
 name: clean_the_table
 description: Carry the dishes on the kitchen table to the sink, one by one.
+blackboard:
+  found: {type: any, default: null}
+  carried: {type: any, default: null}
 outcomes: [succeeded, failed]
 initial: clear
 states:
@@ -16,8 +19,10 @@ states:
           with: {to: kitchen table}
         - include: ../tasks/find_object.yaml
           with: {category: dishes, where: kitchen table}
-        - include: ../tasks/pick.yaml
-          with: {object: $it}
+          remap: {it: found}
+        - include: ../tasks/pick.yaml    # its output goes elsewhere: an include's outputs are reset before its inputs are read
+          with: {object: $found}
+          remap: {it: carried}
         - include: ../tasks/navigate.yaml
           with: {to: sink}
         - include: ../tasks/place.yaml

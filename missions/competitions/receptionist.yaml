@@ -1,8 +1,8 @@
 # yaml-language-server: $schema=../homebot.schema.json
 # RoboCup@Home Receptionist (Stage I): two guests arrive at the door; the robot learns each one's
 # name and favourite drink, leads them to the living room, introduces them and offers a seat.
-# The rulebook's scoring (points per name, drink, introduction, seat) by an evaluator from the
-# world's truth is not done yet; `homebot run` runs the mission and the trace shows each part.
+# Scored per guest (name, drink, in the living room, seat offered) from the world's truth:
+# `homebot eval receptionist` (sim/competitions.py); the second guest enters when the first is seated.
 version: 1
 name: receptionist
 description: Welcome two guests, introduce them, offer them a seat.

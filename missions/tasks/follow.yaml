@@ -1,8 +1,9 @@
 # yaml-language-server: $schema=../homebot.schema.json
-# Task machine of `follow`: "follow Alex to the kitchen", "follow them". The head keeps the person
-# in view while the base drives (per-body-part concurrency). Limitation, said plainly: there is no
-# person-tracking skill yet, so the base drives to the place the command names (the person walks
-# there); with no place named the robot says it cannot follow and the task fails.
+# Task machine of `follow`: "follow Alex to the kitchen", "follow them". The robot asks the person
+# to walk and follows them with follow_person: the head keeps them in view while the base drives
+# behind them (per-body-part concurrency inside the skill). When the person is lost the robot says
+# so, looks around for them and follows again; when they stay lost it goes on to the place named
+# (if any) and reports aloud.
 version: 1
 name: follow
 description: Follow a person to a place, keeping them in view; say so when they are lost.
@@ -21,36 +22,50 @@ states:
   has_destination:
     skill: check
     params: {condition: "$to != null"}
-    transitions: {succeeded: start, failed: cannot}
-  start:
+    transitions: {succeeded: start_to, failed: start}
+  start_to:
     skill: say
     params: {text: "I will follow you, ${name}. Please walk to the ${to}."}
-    transitions: {else: walk}
-  walk:
-    parallel:
-      - {skill: navigate, params: {to: $to}}
-      - name: keep_in_view
-        retry: {skill: find_person, params: {views: 1}}
-        attempts: 3
-    policy: {success: 1, failure: 1}
-    transitions: {succeeded: arrived, failed: lost}
-  lost:                              # recovery: say so, and go on to the place
+    transitions: {else: find}
+  start:
     skill: say
-    params: {text: "I lost sight of ${name}. I will go on to the ${to}."}
-    transitions: {else: catch_up}
-  catch_up:
+    params: {text: "I will follow you, ${name}. Please walk ahead."}
+    transitions: {else: find}
+  find:                              # the person to follow, in view before the walk starts
+    skill: find_person
+    params: {views: 3}
+    transitions: {succeeded: track, not_found: track}
+  track:
+    skill: follow_person
+    transitions: {succeeded: arrived, lost: lost, not_found: report}
+  lost:                              # recovery: say so, look around, follow again
+    skill: say
+    params: {text: "I lost sight of ${name}. Please wait for me."}
+    transitions: {else: search}
+  search:
+    skill: find_person
+    params: {views: 7, step_deg: 45}
+    transitions: {succeeded: track_again, not_found: catch_up_or_report}
+  track_again:
+    skill: follow_person
+    transitions: {succeeded: arrived, else: catch_up_or_report}
+  catch_up_or_report:
+    skill: check
+    params: {condition: "$to != null"}
+    transitions: {succeeded: catch_up, failed: report}
+  catch_up:                          # recovery: go on to the place named
     skill: navigate
     params: {to: $to}
-    transitions: {succeeded: arrived, else: report}
+    transitions: {succeeded: went_on, else: report}
+  went_on:
+    skill: say
+    params: {text: "I lost ${name}; I went on to the ${to}."}
+    transitions: {else: succeeded}
   arrived:
     skill: say
-    params: {text: "We are in the ${to}."}
+    params: {text: "I followed you, ${name}."}
     transitions: {else: succeeded}
-  cannot:
-    skill: say
-    params: {text: "I cannot follow ${name} without knowing where to."}
-    transitions: {else: failed}
   report:
     skill: say
-    params: {text: "I could not follow ${name} to the ${to}."}
+    params: {text: "I could not follow ${name}."}
     transitions: {else: failed}

@@ -1,4 +1,5 @@
-"""Conversation skills: ``listen``, ask, answer, talk and ``name_of``.
+"""Conversation skills: ``listen``, ask, answer, talk, ``name_of``, ``storage_location``; and
+``follow_person`` (skills.hri.follow), registered from here as the hri entry point's skills.
 
 The robot speaks through the HAL's ``speech.say`` and hears through ``speech.heard()`` (text: typed,
 a simulated person's reply, or a recogniser plug-in). Each skill that listens waits up to
@@ -241,3 +242,59 @@ class NameOf(Skill):
             return FAILED
         self.write("name", n)
         return SUCCEEDED
+
+
+CLOSED_KINDS = {"refrigerator", "drawer_cabinet"}  # furniture with a door or drawers to open before placing
+
+
+class StorageLocationParams(_P):
+    value: Any = Field(description="an object name, or a model perception wrote (its label)")
+
+
+class StorageLocation(Skill):
+    """Where an object belongs: the location the world's arena gives its category (``location``).
+
+    Tidying tasks (Tidy Up Here, EGPSR, Storing Groceries) put an object at its category's default
+    location; this reads the arena's semantic annotations (``locations[].category``), the same
+    file the command language parses with - never the simulator."""
+
+    name = "storage_location"
+    Params = StorageLocationParams
+    outcomes = (SUCCEEDED, "unknown", FAILED)
+    outputs = {"location": str, "category": str}
+
+    def update(self) -> str:
+        import yaml
+
+        word = name_of(self.params.value)
+        wp = self.ctx.world_path
+        if not word or wp is None:
+            self.outcome_msg = "no object named" if not word else "no arena loaded (no world file)"
+            return FAILED
+        arena = yaml.safe_load(open(wp, encoding="utf-8")) or {}
+        cat = next((o.get("category") for o in arena.get("objects", []) if o.get("name") == word), None)
+        for c in arena.get("categories", []) or []:
+            if word in (c.get("singular"), c.get("plural")):
+                cat = c.get("plural")
+        closed = {f.get("name") for f in arena.get("furniture", []) or [] if f.get("kind") in CLOSED_KINDS}
+        spots = [x["name"] for x in arena.get("locations", []) if cat and x.get("category") == cat and x.get("placement")]
+        spots.sort(key=lambda n: n in closed)  # one that needs no door opened first
+        loc = spots[0] if spots else None
+        if loc is None:
+            self.outcome_msg = f"the arena gives no location for {word!r} (category {cat})"
+            return "unknown"
+        self.write("location", loc)
+        self.write("category", cat)
+        return SUCCEEDED
+
+
+from skills.hri.follow import FollowPerson as _FollowPerson  # noqa: E402 - the tracker lives in its own module
+from skills.hri.follow import GoToPerson as _GoToPerson  # noqa: E402
+
+
+class FollowPerson(_FollowPerson):
+    """Follow a person with the base while the head keeps them in view; `lost` when out of sight."""
+
+
+class GoToPerson(_GoToPerson):
+    """Drive to a metre in front of a person seen before, facing them (to talk or hand over)."""
