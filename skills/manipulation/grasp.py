@@ -92,6 +92,8 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     suction = grip.motion == "suction"
     if suction:
         r = await body.open_hand(0.0)
+    elif grip.vertical and grip.width > 0.0:  # from above: open to the object's width and a margin
+        r = await body.open_hand(body.desc.gripper.open_angle_for(grip.width + OPEN_MARGIN))
     else:
         r = await body.open_hand()
     await body.align(_palm(body, grip, grip.tip))
@@ -103,10 +105,19 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     body.zero_ft()
     if grip.vertical:
         # press down past the surface until the wrist feels it, then ease off
-        goal = grip.tip - np.array([0.0, 0.0, 0.03])
+        goal = grip.tip - np.array([0.0, 0.0, 0.02])  # as reachable_from checks it
         if suction:
             await body.wait(robot.suction.command(True), 2.0)
-        r = await body.line(_palm(body, grip, goal), speed=0.05, guard=lambda: float(np.linalg.norm(body.force())) > CONTACT_N)
+        touch = lambda: float(np.linalg.norm(body.force())) > CONTACT_N  # noqa: E731
+        # quickly to 2 cm above where the finger ends should meet the support, then slowly: the
+        # guard stops the hand within a tick, and at 5 cm/s the arm was already pressing 80 N
+        near = grip.tip + np.array([0.0, 0.0, p.finger_end + 0.02])
+        r = "done"
+        if not suction and near[2] < to_map(body.base_pose(), body.tip())[2] - 0.01:
+            r = await body.line(_palm(body, grip, near), speed=0.05, guard=touch)
+        if r == "done":
+            r = await body.line(_palm(body, grip, goal), speed=0.015 if not suction else 0.05, guard=touch)
+        sk.ctx.log(f"grasp: descent {r} at tip height {to_map(body.base_pose(), body.tip())[2]:.3f} ({np.linalg.norm(body.force()):.1f} N)")
         if r not in ("done", "guard"):
             return await _abort(sk, body, grip, f"the descent stopped ({r})")
         if suction:
@@ -115,7 +126,7 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
                 await body.wait(robot.suction.command(False), 2.0)
                 return await _abort(sk, body, grip, "no vacuum built up on the nozzle")
         else:
-            await body.shift([0.0, 0.0, p.ease_off], speed=0.02)
+            await body.shift([0.0, 0.0, p.ease_off + _swing(body, grip)], speed=0.02)
     elif grip.base_advance:
         # 4.3.3: the arm stays stretched, the base brings it in; the wrist guards the advance
         await sk.sleep(0.2)
@@ -141,6 +152,7 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
         await body.close_hand()
         await sk.sleep(0.3)
         gap = body.gap()
+        sk.ctx.log(f"grasp: closed, finger gap {gap * 1000:.0f} mm")
         if gap < p.min_gap:
             return await _abort(sk, body, grip, f"the fingers closed on nothing (finger gap {gap * 1000:.0f} mm)")
     base_before = body.base_pose()
@@ -155,6 +167,22 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
         return await _abort(sk, body, grip, "the suction lost the object while lifting")
     del base_before
     return Result(True, "", gap, load)
+
+
+OPEN_MARGIN = 0.03
+"""A hand from above opens to the object's width plus this."""
+
+
+def _swing(body: Body, grip: Grip) -> float:
+    """How far the finger ends move down (along the palm's axis) as the hand closes from its
+    opening onto the object: the HSR's fingers turn about proximal joints (length L), their ends
+    dropping by L (cos q_closed - cos q_open); a parallel gripper's do not move."""
+    g = body.desc.gripper
+    spec = getattr(g, "spec", None)
+    if spec is None or spec.kind != "hsr_hand" or not grip.width:
+        return 0.0
+    q_open, q_shut = g.open_angle_for(grip.width + OPEN_MARGIN), g.open_angle_for(grip.width)
+    return max(0.0, float(spec.proximal_length) * (math.cos(q_shut) - math.cos(q_open)))
 
 
 def _tip_error(body: Body, tip_map: np.ndarray) -> float:

@@ -67,6 +67,9 @@ class Grip:
     vertical: bool = False
     base_advance: float = 0.0
     flip: bool = False
+    width: float = 0.0
+    """For a hand from above, the object's width across the fingers: the hand opens only that
+    much plus a margin (the HSR's fingers swing down as they open wide, below the tip midpoint)."""
 
 
 def grip_for(motion: str, obj: ObjectPose, yaw: float, p: MotionParams) -> Grip:
@@ -98,4 +101,5 @@ def grip_for(motion: str, obj: ObjectPose, yaw: float, p: MotionParams) -> Grip:
     grip_z = support + max(min(height - 0.012, 0.03), 0.006)
     if motion == "suction":
         return Grip(motion, R, np.array([c[0], c[1], support + height]), 0.08 * up, 0.08 * up, vertical=True)
-    return Grip(motion, R, np.array([c[0], c[1], grip_z]), 0.12 * up, 0.08 * up, vertical=True)
+    return Grip(motion, R, np.array([c[0], c[1], grip_z]), 0.12 * up, 0.08 * up, vertical=True,
+                width=float(min(obj.extent[0], obj.extent[1])) if obj.extent[1] > 0 else 0.0)

@@ -42,16 +42,20 @@ class MotionParams:
     """Distance the hand starts behind (or above) its grasp pose."""
     shoulder_height: float = 0.34
     ease_off: float = 0.004
-    """How far a vertical grasp rises after the finger tips felt the support, before closing (the
-    HSR's fingers swing down as they close; the MSR-1's parallel fingers do not, and its finger
-    ends reach 6 mm below the tip midpoint: a 5 mm spoon handle needs them almost on the table)."""
+    """How far a vertical grasp rises after the finger tips felt the support, before closing, over
+    what the fingers swing down as they close (the HSR's; ``grasp._swing``): the MSR-1's finger
+    ends reach 6 mm below the tip midpoint, and a 5 mm spoon handle needs them almost on the table."""
+    finger_end: float = 0.006
+    """How far the finger ends reach below the tip midpoint, the hand nearly closed and pointing
+    down (the HSR's distal pads: 4.5 cm); where a vertical descent slows down."""
     chest_height: float = 1.0
     """Where a hand-over holds the object (section 4.3, 'handing over')."""
 
 
 PARAMS: dict[str, MotionParams] = {
     "hsr": MotionParams(high_min=0.673, low_max=0.34, tip_depth=0.05, base_clearance=0.25, effort=10.0,
-                        min_gap=0.006, min_load=0.2, grip_clearance=0.06, shoulder_height=0.34, chest_height=0.95, lever_arc_deg=55.0),
+                        min_gap=0.006, min_load=0.2, grip_clearance=0.06, shoulder_height=0.34, chest_height=0.95, lever_arc_deg=55.0,
+                        ease_off=0.0, finger_end=0.045),
     "msr1": MotionParams(high_min=0.70, low_max=0.55, tip_depth=0.055, base_clearance=0.39, effort=30.0,
                          min_gap=0.006, min_load=0.2, grip_clearance=0.095, shoulder_height=0.64, chest_height=1.0, ease_off=0.001),
 }
