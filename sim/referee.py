@@ -216,6 +216,8 @@ def _person_spot(d: dict, where: str, rng: random.Random) -> tuple[float, float,
     from sim.worlds.layout import footprint
 
     for f in d.get("furniture", []):
+        if f.get("size", [0, 0, 1])[2] < 0.05:
+            continue  # a doormat or a rug: a person may stand on it
         try:
             polys.append(footprint(Furniture.model_validate(f)))
         except Exception:  # noqa: BLE001 - a piece the schema reads differently is left out of the check
@@ -231,9 +233,11 @@ def _person_spot(d: dict, where: str, rng: random.Random) -> tuple[float, float,
         centre = ((r["min"][0] + r["max"][0]) / 2, (r["min"][1] + r["max"][1]) / 2)
         face = rng.uniform(-math.pi, math.pi)
     r = rooms[room]
-    for radius in (1.0, 1.3, 0.8, 1.6, 0.5, 0.0):
-        for k in range(12):
-            a = face + math.pi / 2 + k * math.pi / 6
+    # in front of the robot standing at the approach pose first (in view of its camera: a referee
+    # puts the person by the place, where the robot arriving there sees them), then around it
+    for radius in (1.2, 1.5, 1.0, 1.8, 0.8, 0.5, 0.0):
+        for rel in (30, -30, 50, -50, 70, -70, 90, -90, 120, -120, 150, -150, 180, 0):
+            a = face + math.radians(rel)
             x, y = centre[0] + radius * math.cos(a), centre[1] + radius * math.sin(a)
             if not (r["min"][0] + 0.45 <= x <= r["max"][0] - 0.45 and r["min"][1] + 0.45 <= y <= r["max"][1] - 0.45):
                 continue

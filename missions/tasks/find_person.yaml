@@ -46,9 +46,9 @@ states:
     params: {name: $name}
     remap: {perception.person: them}
     transitions: {succeeded: succeeded, not_found: look_anyone}
-  look_anyone:
+  look_anyone:                       # all around: the person may stand beside or behind the robot
     skill: find_person
-    params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes}
+    params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes, views: 9, step_deg: 40}
     remap: {perception.person: them}
     transitions: {succeeded: ask_name, not_found: report}
   ask_name:                          # recovery: ask the person
