@@ -106,6 +106,40 @@ def path_clear(start: np.ndarray, goal: np.ndarray, obstacles: np.ndarray | None
     return bool(np.min(np.hypot(*(obstacles - (a + t[:, None] * d)).T)) > radius)
 
 
+LINK_RADIUS = 0.045
+"""Half the thickness of the arm's links: how far above a table top (and before its edge) the
+arm's joint polyline must keep."""
+
+
+def arm_clears_edge(body: Body, grip: Grip, base: Pose2D, surface: Surface | None) -> bool:
+    """Whether the arm's links (its joint polyline, :meth:`Body.skeleton`) pass above the support's
+    top wherever they are over it, at the grasp and the pre-grasp. The HSR's torso low and its arm
+    rising to a hand just over a 0.79 m table ran the arm link into the table edge (428 N, the
+    hand stalled 3 cm high and 2 cm short)."""
+    if not _edged(surface) or surface.edge_point is None or grip.vertical or grip.flip:  # type: ignore[union-attr]
+        return True
+    n = _normal(surface, np.zeros(2))
+    e = np.asarray(surface.edge_point[:2], float)  # type: ignore[union-attr]
+    top = float(surface.height)  # type: ignore[union-attr]
+    c, s_ = math.cos(base.yaw), math.sin(base.yaw)
+    R = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]]) @ grip.R
+    for tip_map in (grip.tip, grip.tip + grip.pre):
+        T = body.palm_for_tip(R, to_base(base, tip_map))
+        q = body.solve(T, seed=body.kin.default_seed)
+        if q is None:
+            q = body.solve(T)
+        if q is None:
+            continue  # reachable_from decides reach
+        P = body.skeleton(q)
+        u = np.linspace(0.0, 1.0, 8)[:, None]
+        pts = np.concatenate([a + u * (b - a) for a, b in zip(P[:-1], P[1:])])
+        xy = np.column_stack([base.x + c * pts[:, 0] - s_ * pts[:, 1], base.y + s_ * pts[:, 0] + c * pts[:, 1]])
+        over = (xy - e) @ n > -LINK_RADIUS
+        if np.any(over & (pts[:, 2] < top + LINK_RADIUS)):
+            return False
+    return True
+
+
 def plan_approach(body: Body, grip: Grip, yaw: float, surface: Surface | None,
                   obstacles: np.ndarray | None = None) -> Pose2D | None:
     """The base pose for ``grip`` facing ``yaw`` (module docstring); the *starting* pose of a
@@ -127,7 +161,7 @@ def plan_approach(body: Body, grip: Grip, yaw: float, surface: Surface | None,
             continue
         if not footprint_clear(xy - grip.base_advance * fwd, obstacles, radius):
             continue
-        if reachable_from(body, grip, final):
+        if reachable_from(body, grip, final) and arm_clears_edge(body, grip, final, surface):
             ok.append(float(s))
     if not ok:
         return None

@@ -112,6 +112,35 @@ class Body:
         q[0] = 0.0
         return q
 
+    def skeleton(self, q: Sequence[float]) -> np.ndarray:
+        """The arm's joint origins (N, 3) in ``base_footprint`` for ``q`` (base yaw first, as the
+        IK returns it; the yaw taken as zero), from the description's joint tree: the polyline
+        the arm's links follow, for checking them against a table edge."""
+        if not hasattr(self, "_chain"):
+            by_child = {j.child: j for j in self.desc.data.joints}
+            link, chain = self.desc.ee_link, []
+            while link in by_child and link != self.desc.base_link:
+                j = by_child[link]
+                chain.append(j)
+                link = j.parent
+            self._chain = list(reversed(chain))
+        values = dict(zip(self.names, [float(v) for v in q[1:]]))
+        T = np.eye(4)
+        pts = []
+        for j in self._chain:
+            T = T @ self.desc.joint_origin(j.name)
+            v = values.get(j.name, 0.0)
+            if j.type == "prismatic":
+                M = np.eye(4)
+                M[:3, 3] = np.asarray(j.axis, float) * v
+                T = T @ M
+            elif j.type in ("revolute", "continuous"):
+                M = np.eye(4)
+                M[:3, :3] = Rotation.from_rotvec(np.asarray(j.axis, float) * v).as_matrix()
+                T = T @ M
+            pts.append(T[:3, 3].copy())
+        return np.array(pts)
+
     def yaw_needed(self, T: np.ndarray) -> float | None:
         """theta1 of the nearest IK solution of ``T``: how far the base must turn for the arm."""
         sols = self.kin.ik(np.asarray(T, float), seed=self.q())
