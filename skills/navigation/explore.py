@@ -8,6 +8,13 @@ frontiers (reachable free space next to unknown space; Yamauchi 1997), plan to t
 with the navigation planner on the map so far, and drive there with the path follower, scanning
 every tick. It stops when no reachable frontier is left or the time budget is spent. Nothing is
 read from the world file's geometry: what is in the map is what the laser saw.
+
+A frontier is unknown space that touches known free space (the inside of a cabinet, walled in by
+the cells the laser hit, is not one), and a target counts as explored once no such unknown is
+left within the robot's reach of it, checked every second while driving: the robot then turns
+to the next frontier without stopping. Only a target it stood on and still could not see, or
+could not plan to, is given up (a 0.75 m square around it). Frontier search and planning run on
+the part of the grid the laser has reached (plus a margin), not the whole 30 m square.
 """
 
 from __future__ import annotations
@@ -92,11 +99,12 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
     failed: list[tuple[float, float]] = []
     reason = "no reachable frontier left"
     while t < budget:
-        grid = mapper.grid()
+        here = slam.pose
+        grid = _working_grid(mapper, here)
         # the map changes every trip: a flat exact search, no precomputation to amortise
         planner = NavPlanner(grid, limits.radius + 0.03, limits.max_linear_speed, limits.max_linear_acceleration,
                              mode="exact", landmarks=0)
-        here = slam.pose
+        reach_cells = _reach_cells(planner.costmap.radius, grid.resolution)
         target = _nearest_frontier(grid, planner, here, failed, mapper.hit_box)
         if target is None:
             break
@@ -110,8 +118,12 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
         fol = PathFollower(path.profile, math.atan2(target[1] - here[1], target[0] - here[0]), limits,
                            config=FollowerConfig(goal_tolerance=0.1, yaw_tolerance=math.pi))
         t_goal = t
+        seen = False
+        k = 0
         while t < budget and t - t_goal < 60.0:
-            sense()
+            if k % SCAN_EVERY == 0:
+                sense()
+            k += 1
             p = slam.pose
             vx, vy, wz = fol.step(t, p, np.zeros((0, 2)), dt)
             if fol.state.status != "following":
@@ -121,23 +133,75 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
             t += dt
             dist += math.hypot(p[0] - last[0], p[1] - last[1])
             last = p
-            # re-target once the frontier has been seen (its cell is no longer next to unknown)
-            if round(t / dt) % 20 == 0:
-                r, c = grid.world_to_cell(*target)
-                lo = mapper.logodds[max(r - 3, 0) : r + 4, max(c - 3, 0) : c + 4]
-                if np.all(np.abs(lo) > 0.5):
-                    break
-        # Visited or unreachable: either way not a target again (a frontier that survives a visit
-        # is unknown space the laser cannot see into, such as the inside of a cabinet).
-        failed.append(target)
-        robot.base.command_velocity(0.0, 0.0, 0.0)
-        advance()
-        t += dt
+            # re-target once the frontier has been seen (no frontier unknown within reach of it)
+            if round(t / dt) % 10 == 0 and not _frontier_near(mapper, target, reach_cells):
+                seen = True
+                break
+        if not seen and _frontier_near(mapper, target, reach_cells):
+            # stood there (or gave up after 60 s) and still unknown: space the laser cannot see
+            # into from there, such as behind a piece of furniture; not a target again
+            failed.append(target)
+            log(f"t={t:6.1f}s gave up on ({target[0]:.2f}, {target[1]:.2f}): unknown it cannot see from there")
     else:
         reason = f"time budget of {budget:.0f} s spent"
     robot.base.command_velocity(0.0, 0.0, 0.0)
     return ExploreReport(close_furniture(crop_to_known(mapper.grid())), t, goals, mapper.scans, dist, reason,
                          tuple(slam.pose), slam.stats.matched, tuple(start))  # type: ignore[arg-type]
+
+
+MIN_FRONTIER = 12
+"""Frontier cells (unknown, touching free) a target must see within reach: about 0.6 m of edge.
+Smaller frontiers (a gap between a cabinet and the wall) are not worth a trip."""
+SCAN_EVERY = 2
+"""While driving, a scan is integrated every this many ticks (5 Hz at dt 0.1: 6 cm apart at top
+speed, plenty for ICP, and half the mapping cost)."""
+
+
+def _working_grid(mapper: LogOddsMapper, here: tuple[float, float, float], margin: float = 1.5) -> OccupancyGrid:
+    """The mapper's grid cut to the box of the laser's hits and the robot, plus ``margin`` m."""
+    grid = mapper.grid()
+    b = mapper.hit_box
+    if not math.isfinite(b[0]):
+        return grid
+    res = grid.resolution
+    ox, oy, yaw = grid.origin
+    h, w = grid.shape
+    c0 = max(int((min(b[0], here[0]) - margin - ox) / res), 0)
+    c1 = min(int((max(b[2], here[0]) + margin - ox) / res) + 1, w)
+    r0 = max(int((min(b[1], here[1]) - margin - oy) / res), 0)
+    r1 = min(int((max(b[3], here[1]) + margin - oy) / res) + 1, h)
+    return OccupancyGrid(grid.data[r0:r1, c0:c1].copy(), res, (ox + c0 * res, oy + r0 * res, yaw))
+
+
+def _reach_cells(radius: float, resolution: float) -> int:
+    """How far (cells) from a target a frontier counts as within the robot's view of it."""
+    return math.ceil((radius + 0.25) / resolution)
+
+
+def _frontier_unknown(data: np.ndarray) -> np.ndarray:
+    """Unknown cells worth exploring: in patches bigger than a few cells and touching known free space."""
+    unknown = data == -1
+    big_unknown = ndimage.binary_opening(unknown, structure=np.ones((3, 3), bool))
+    free = data == 0
+    return big_unknown & ndimage.binary_dilation(free, structure=np.ones((3, 3), bool), iterations=2)
+
+
+def _frontier_near(mapper: LogOddsMapper, target: tuple[float, float], reach: int) -> bool:
+    """Is there frontier unknown within ``reach`` cells of ``target`` in the mapper's grid now?"""
+    res = mapper.resolution
+    ox, oy, _ = mapper.origin
+    r, c = int((target[1] - oy) / res), int((target[0] - ox) / res)
+    k = reach + 4
+    h, w = mapper.logodds.shape
+    r0, c0 = max(r - k, 0), max(c - k, 0)
+    lo = mapper.logodds[r0 : min(r + k + 1, h), c0 : min(c + k + 1, w)]
+    data = np.full(lo.shape, -1, np.int8)
+    data[lo < -0.5] = 0
+    data[lo > 0.5] = 100
+    fu = _frontier_unknown(data)
+    yy, xx = np.mgrid[0 : lo.shape[0], 0 : lo.shape[1]]
+    disc = (yy - (r - r0)) ** 2 + (xx - (c - c0)) ** 2 <= reach**2
+    return int((fu & disc).sum()) >= MIN_FRONTIER
 
 
 def _lidar_mount(robot) -> tuple[float, float, float]:  # type: ignore[no-untyped-def]
@@ -164,13 +228,16 @@ def _nearest_frontier(grid: OccupancyGrid, planner: NavPlanner, here, failed,
     from scipy.sparse.csgraph import dijkstra
 
     trav = planner.costmap.traversable
-    unknown = grid.data == -1
-    reach = int(math.ceil((planner.costmap.radius + 0.25) / grid.resolution))
+    reach = _reach_cells(planner.costmap.radius, grid.resolution)
     yy, xx = np.mgrid[-reach : reach + 1, -reach : reach + 1]
     disc = yy**2 + xx**2 <= reach**2
-    # a few unknown cells here and there (under furniture) are not worth a trip
-    big_unknown = ndimage.binary_opening(unknown, structure=np.ones((3, 3), bool))
-    near_unknown = ndimage.binary_dilation(big_unknown, structure=disc)
+    # a few unknown cells here and there (under furniture) are not worth a trip, nor unknown
+    # walled in by what the laser hit (the inside of a cabinet)
+    import cv2
+
+    count = cv2.filter2D(_frontier_unknown(grid.data).astype(np.float32), -1, disc.astype(np.float32),
+                         borderType=cv2.BORDER_CONSTANT)
+    near_unknown = count >= MIN_FRONTIER - 0.5
     cand = trav & near_unknown
     if hit_box is not None and math.isfinite(hit_box[0]):
         rows, cols = np.mgrid[0 : grid.shape[0], 0 : grid.shape[1]]
@@ -190,7 +257,7 @@ def _nearest_frontier(grid: OccupancyGrid, planner: NavPlanner, here, failed,
     dist = np.where(cand, dist, np.inf)
     for fx, fy in failed:
         fr, fc = grid.world_to_cell(fx, fy)
-        dist[max(fr - 10, 0) : fr + 11, max(fc - 10, 0) : fc + 11] = np.inf
+        dist[max(fr - 7, 0) : max(fr + 8, 0), max(fc - 7, 0) : max(fc + 8, 0)] = np.inf
     if not np.isfinite(dist).any():
         return None
     r, c = np.unravel_index(int(np.argmin(dist)), dist.shape)
