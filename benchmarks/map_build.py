@@ -30,7 +30,8 @@ def _seeds(text: str) -> list[int]:
     return list(range(int(a), int(b or a) + 1))
 
 
-def episode(world: str, robot: str, seed: int, budget: float, scan_matching: bool, out: str | None) -> dict:
+def episode(world: str, robot: str, seed: int, budget: float, scan_matching: bool, out: str | None,
+            resolution: float = 0.05) -> dict:
     from sim.backend import SimBackend
     from skills.navigation.cli_map import build_map
     from skills.navigation.doors import save_doors
@@ -43,7 +44,7 @@ def episode(world: str, robot: str, seed: int, budget: float, scan_matching: boo
     t0 = time.perf_counter()
     b = SimBackend(robot, world=world, seed=seed, echo=None)
     try:
-        grid, doors, rep = build_map(b, robot, budget=budget, scan_matching=scan_matching)
+        grid, doors, rep = build_map(b, robot, resolution=resolution, budget=budget, scan_matching=scan_matching)
         truth = b.oracle.occupancy_slice(grid.origin[:2], grid.resolution, grid.shape)
         a = map_agreement(grid, truth)
         t = b.oracle.robot_pose()
@@ -77,6 +78,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--budget", type=float, default=600.0, help="simulated seconds of exploring at most")
     ap.add_argument("--no-scan-matching", action="store_true", help="dead reckoning alone (no ICP), for comparison")
     ap.add_argument("--out", default=None, help="write the first seed's map here (.yaml + .pgm + .doors.yaml)")
+    ap.add_argument("--resolution", type=float, default=0.05, help="metres per cell (default 0.05)")
     args = ap.parse_args(argv)
     from rich.console import Console
     from rich.table import Table
@@ -84,7 +86,7 @@ def main(argv: list[str] | None = None) -> int:
     rows = []
     for k, seed in enumerate(_seeds(args.seeds)):
         rows.append((seed, episode(args.world, args.robot, seed, args.budget, not args.no_scan_matching,
-                                   args.out if k == 0 else None)))
+                                   args.out if k == 0 else None, args.resolution)))
     t = Table(title=f"map build from belief: {args.world}, {args.robot}, "
                     f"{'dead reckoning' if args.no_scan_matching else 'ICP SLAM'}, seeds {args.seeds}")
     for col in ("seed", "precision", "recall", "free", "pose error", "approaches reachable", "ICP matched",

@@ -174,6 +174,9 @@ class Navigator:
                 return self._finish(out, self.stats.message)
         if self._final is not None:  # the last centimetres: the base controller has them
             return self._settle_at_goal(now)
+        door = self._watch_doors(scan, pose, now)
+        if door is not None:
+            return door
         pts = self._points(scan, pose)
         fl = self.follower
         vx, vy, wz = fl.step(now, pose, pts, dt)
@@ -188,6 +191,32 @@ class Navigator:
             return self._recover(now)
         self.robot.base.command_velocity(vx, vy, wz)
         return RUNNING
+
+    def _watch_doors(self, scan, pose, now: float) -> str | None:  # type: ignore[no-untyped-def]
+        """The door layer on every tick's scan (costmap_2d updates its layers per sensor
+        message, not per plan): a door on the current path that the lidar now sees shut stops
+        the robot and re-plans at once -- another way round, or ``no_valid_path`` naming the
+        door -- instead of driving up to the leaf and finding it blocked."""
+        layer = getattr(self.planner, "layer", None)
+        if layer is None or self.path is None or not hasattr(layer, "observe"):
+            return None
+        before = layer.version
+        m = np.asarray(scan.pose, dtype=float)
+        layer.observe(scan.ranges, scan.angles, (float(m[0, 3]), float(m[1, 3]), math.atan2(m[1, 0], m[0, 0])),
+                      range_max=float(scan.range_max), stamp=now)
+        if layer.version == before:
+            return None
+        mask = layer.blocked_mask()
+        if mask is None or not self.path.cells:
+            return None
+        rc = np.asarray(self.path.cells, dtype=int)
+        if not mask[rc[:, 0], rc[:, 1]].any():
+            return None
+        self.robot.base.command_velocity(0.0, 0.0, 0.0)
+        self.stats.replans += 1
+        planner = self.planner.set_obstacles(self._blocked) if self._blocked is not None else None
+        out = self._plan(pose, now, planner)
+        return None if out == RUNNING else self._finish(out, self.stats.message)
 
     def _lost(self, st, now: float) -> str | None:  # type: ignore[no-untyped-def]
         """None while the localiser tracks; otherwise stop and turn to relocalise (RUNNING), or

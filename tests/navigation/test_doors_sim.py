@@ -93,3 +93,35 @@ def test_the_repl_shows_why_a_task_failed():
     snap = SimpleNamespace(records=[rec], current=None)
     s._report(SimpleNamespace(t=0.1, queue=SimpleNamespace(snapshot=lambda: snap)))
     assert printed and "the door to the bedroom is closed" in printed[0] and "hint" not in printed[0]
+
+
+def test_a_door_shut_mid_trip_stops_the_robot_before_it():
+    """The door layer reads every tick's scan, not only the one taken when the plan was made: the
+    bedroom door, open when the robot set off for the bed, is shut by a stage hand while it is
+    still in the hallway; the navigator stops and ends ``no_valid_path`` naming the door before
+    reaching the leaf (checked with the oracle's true pose)."""
+    pytest.importorskip("pybullet")
+    from engine.clock import SimClock
+    from engine.node import SkillNode
+    from engine.runner import Runner
+    from sim.backend import SimBackend
+
+    b = SimBackend("hsr", world="apartment", seed=3, echo=None, people=False, map=MAP, open_doors=("bedroom door",))
+    try:
+        logs: list[str] = []
+        r = Runner(SkillNode("navigate", {"to": "bed", "map": str(MAP)}), backend=b, clock=SimClock(0.1),
+                   log=lambda path, msg: logs.append(msg))
+        assert r.step() == "running"  # planned through the open door
+        b.oracle.set_door("bedroom door", False)
+        shut_at, s = b.time, "running"
+        for _ in range(100):
+            s = r.step()
+            if s != "running":
+                break
+        assert s == "no_valid_path", logs
+        assert any("the door to the bedroom is closed" in m for m in logs), logs
+        assert b.time - shut_at < 2.0
+        t = b.oracle.robot_pose()
+        assert t.x < 5.5 - 0.2, t  # the leaf is on x = 5.5: the robot stopped in the hallway, short of it
+    finally:
+        b.close()
