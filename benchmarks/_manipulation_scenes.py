@@ -141,9 +141,8 @@ def look(b, point):  # type: ignore[no-untyped-def]
             b.step(0.05)
         body = Body(SimpleNamespace(ctx=SimpleNamespace(robot=r)))
         T = wrist_view(body, point)
-        if T is None:
-            return None
-        h = r.arm.move_to_joint_positions(dict(zip(body.names, map(float, body.solve(T)[1:]))))
+        if T is not None:  # else: look from neutral (the camera's default view ahead)
+            h = r.arm.move_to_joint_positions(dict(zip(body.names, map(float, body.solve(T)[1:]))))
     for _ in range(200):
         if h.done:
             break
