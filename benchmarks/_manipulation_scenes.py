@@ -167,3 +167,23 @@ def perceive(b, name: str, hint=None):  # type: ignore[no-untyped-def]
     if img is None:
         return None
     return measure_object(img, hint, viewer=np.asarray(img.pose, float)[:3, 3], label=name)
+
+
+def perceive_pipeline(b, name: str):  # type: ignore[no-untyped-def]
+    """(ObjectPose, Surface, source): the object as the perception pipeline's ``detect_objects``
+    locates it (default detector, per-object cloud, centroid + PCA pose) in one look at its
+    expected spot, the surface's edge from the depth stand-in; where the pipeline gives no pose
+    of that label (thin things: forks, postcards; nothing detected in the MSR-1's wrist view),
+    the depth stand-in's measurement, and ``source`` says which."""
+    from skills.perception.scene import scene_for
+
+    hint = expected_spot(b, name)
+    seen = perceive(b, name, hint)  # looks at the spot (the camera stays there)
+    sc = scene_for(b.robot, b.world_path)
+    frame = sc.perceive(b.robot, sc.detector("default"))
+    mine = [o for o in frame.objects if o.label == name]
+    if not mine:
+        return (seen[0], seen[1], "depth") if seen is not None else None
+    o = min(mine, key=lambda o: float(np.hypot(o.position[0] - hint[0], o.position[1] - hint[1])))
+    surf = seen[1] if seen is not None else None
+    return o, surf, "pipeline"

@@ -9,7 +9,7 @@ world's truth afterwards (oracle): the object is in the gripper and off its supp
 motions), on the target surface (place), the door open more than 60 degrees, the drawer out more
 than 20 cm, the refrigerator door open more than 60 degrees.
 
-    homebot bench manipulation [--robot hsr|msr1] [--seeds 100-149] [--only high_horizontal,door] [--jsonl]
+    homebot bench manipulation [--robot hsr|msr1] [--seeds 100-149] [--only high_horizontal,door] [--perception pipeline|depth] [--jsonl]
 
 Tune on seeds 0-19; report other seeds. Targets: each arm motion and place 95 %; door, drawer and
 refrigerator 90 %. An episode the robot's hardware cannot do (suction on the MSR-1) is listed as
@@ -65,11 +65,24 @@ def run_skill(b, skill: str, params: dict, inputs: dict, max_time: float = 150.0
     return res.outcome, r.clock.now(), logs, res.blackboard
 
 
-def measure(b, name: str):  # type: ignore[no-untyped-def]
-    """The object measured from the robot's depth image around its world-file spot."""
-    from _manipulation_scenes import perceive
+PERCEPTION = "pipeline"
+"""--perception: ``pipeline`` (detect_objects' pose, the depth stand-in where it gives none) or ``depth``."""
+SOURCE: dict[str, str] = {}
 
-    return perceive(b, name)
+
+def measure(b, name: str):  # type: ignore[no-untyped-def]
+    """The object as perception measured it around its world-file spot (``PERCEPTION``); which
+    measurement it was is kept in ``SOURCE["last"]`` for the episode's line."""
+    from _manipulation_scenes import perceive, perceive_pipeline
+
+    if PERCEPTION == "depth":
+        SOURCE["last"] = "depth"
+        return perceive(b, name)
+    got = perceive_pipeline(b, name)
+    if got is None:
+        return None
+    SOURCE["last"] = got[2]
+    return got[0], got[1]
 
 
 def pick_episode(motion: str, robot: str, seed: int) -> dict:
@@ -226,12 +239,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--only", default="", help="comma-separated subset of: " + ", ".join(list(PICKS) + ["place"] + list(WHOLE_BODY)))
     ap.add_argument("--jsonl", action="store_true", help="one JSON line per episode and per summary row")
     ap.add_argument("--log", action="store_true", help="add each episode's skill log to its JSON line")
+    ap.add_argument("--perception", choices=["pipeline", "depth"], default="pipeline",
+                    help="the object pose the skill gets: pipeline = detect_objects' (the depth stand-in where it "
+                         "gives no pose of that label; each line's seen_by says which), depth = the depth stand-in only")
     ap.add_argument("--world", default=None, metavar="WORLD",
                     help="run home_pick episodes in this home (a name, a .yaml file or generated:SEED): the robot at a "
                          "location's approach pose picks an object there; default: the one-room scenes")
     args = ap.parse_args(argv)
-    global VERBOSE, WORLD
+    global VERBOSE, WORLD, PERCEPTION
     VERBOSE = args.log
+    PERCEPTION = args.perception
     WORLD = args.world
     try:
         seeds = _seeds(args.seeds)
@@ -252,7 +269,7 @@ def main(argv: list[str] | None = None) -> int:
                 res = EPISODES[kind](kind, args.robot, seed)
             except Exception as exc:  # noqa: BLE001 - a crash is a failed episode, reported
                 res = {"outcome": "error", "success": False, "time": 0.0, "reason": f"{type(exc).__name__}: {exc}"}
-            res.update(kind=kind, robot=args.robot, seed=seed, wall=round(time.monotonic() - t0, 1))
+            res.update(kind=kind, robot=args.robot, seed=seed, wall=round(time.monotonic() - t0, 1), seen_by=SOURCE.pop("last", None))
             results.append(res)
             if args.jsonl:
                 print(json.dumps(res), flush=True)
