@@ -52,6 +52,54 @@ def knn_clusters(points: np.ndarray, tolerance: float = 0.01, k: int = 8, min_si
 
 
 
+def grid_clusters(points: np.ndarray, rows: np.ndarray, cols: np.ndarray, tolerance: float = 0.01,
+                  min_size: int = 20, max_size: int | None = None) -> np.ndarray:
+    """k-nearest-neighbour clustering of an *organised* cloud (a depth image's crop): each point's
+    neighbours are the points of the pixels beside, below and diagonally below-right of it,
+    joined when closer than ``tolerance``; clusters are the connected components, labelled as
+    :func:`knn_clusters` labels them.
+
+    On a depth image a pixel's spatial nearest neighbours are its image neighbours (PCL's
+    ``OrganizedNeighbor`` searches them so), so this gives the clusters of :func:`knn_clusters`
+    without a tree: four vectorised distance tests per point, and the components found by
+    OpenCV's labelling of a twice-as-fine image in which a pixel stands for a point and the
+    pixels between two points for the edge joining them (4-connected: exactly the graph's
+    components). ``rows``/``cols`` are each point's pixel position on the (strided) grid.
+    """
+    import cv2
+
+    n = len(points)
+    if n == 0:
+        return np.zeros(0, dtype=np.int64)
+    rr = rows - rows.min()
+    cc = cols - cols.min()
+    h, w = int(rr.max()) + 2, int(cc.max()) + 2
+    grid = np.full(h * w, -1, dtype=np.int32)
+    flat = rr * w + cc
+    grid[flat] = np.arange(n, dtype=np.int32)
+    p = np.asarray(points, dtype=np.float32)
+    tol2 = np.float32(tolerance * tolerance)
+    img = np.zeros((2 * h, 2 * w), dtype=np.uint8)
+    img[2 * rr, 2 * cc] = 1
+    for dr, dc in ((0, 1), (1, 0), (1, 1)):
+        j = grid[flat + (dr * w + dc)]
+        d = p - p[j]
+        close = (j >= 0) & (np.einsum("ij,ij->i", d, d) < tol2)
+        img[2 * rr[close] + dr, 2 * cc[close] + dc] = 1
+    _, lab_img = cv2.connectedComponents(img, connectivity=4)
+    lab = lab_img[2 * rr, 2 * cc]
+    counts = np.bincount(lab)
+    keep = counts >= min_size
+    keep[0] = False
+    if max_size is not None:
+        keep &= counts <= max_size
+    order = np.argsort(-counts, kind="stable")
+    order = order[keep[order]]
+    remap = np.full(len(counts), -1, dtype=np.int64)
+    remap[order] = np.arange(len(order))
+    return remap[lab]
+
+
 def _sized_components(g, min_size: int, max_size: int | None) -> np.ndarray:  # type: ignore[no-untyped-def]
     """Cluster labels of the graph's connected components: 0 the largest, -1 for a component
     outside ``[min_size, max_size]`` (PCL's min/max cluster size)."""

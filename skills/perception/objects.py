@@ -5,7 +5,9 @@
 2. points near the support planes are removed: the planes tracked over the frame stream when a
    :class:`~skills.perception.planes.PlaneTracker` is given, else a horizontal RANSAC plane fitted in
    the crop (200 hypotheses), and everything below the support goes with it;
-3. k-nearest-neighbour clustering on a cKDTree (1 cm) keeps the cluster nearest the ray through the box centre;
+3. k-nearest-neighbour clustering (1 cm) keeps the cluster nearest the ray through the box centre; the
+   crop is an organised cloud, so each point's neighbours are its pixel neighbours
+   (:func:`~skills.perception.cluster.grid_clusters`, PCL's organised neighbour search), no tree;
 4. the pose is the centroid plus the PCA axes; with ``refine="icp"`` and a known class, the class's
    model (its library shape and size, only the faces turned to the camera) is fitted to the cloud by
    point-to-point ICP about the vertical axis, which moves the position from the visible surface's
@@ -21,7 +23,7 @@ from typing import Literal
 import numpy as np
 
 from skills.perception.cloud import backproject, transform
-from skills.perception.cluster import knn_clusters, nearest_cluster_to_ray
+from skills.perception.cluster import grid_clusters, nearest_cluster_to_ray
 from skills.perception.library import ObjectClass, model_cloud
 from skills.perception.models import Detection, ObjectPose
 from skills.perception.planes import PlaneTracker, ransac_plane
@@ -85,8 +87,12 @@ def _tracked_support(pm: np.ndarray, tracker: PlaneTracker, threshold: float) ->
     horizontal plane the rest stands on (the highest one below the rest's median)."""
     keep = np.ones(len(pm), dtype=bool)
     heights = []
+    c_lo, c_hi = pm.min(axis=0), pm.max(axis=0)
     for t in tracker.tracks:
-        lo, hi = t.points.min(axis=0) - 0.05, t.points.max(axis=0) + 0.05
+        lo, hi = t.bounds()
+        lo, hi = lo - 0.05, hi + 0.05
+        if np.any(lo > c_hi) or np.any(hi < c_lo):
+            continue  # a plane elsewhere in the room: nothing of this crop is on it
         inside = np.all((pm >= lo) & (pm <= hi), axis=1)
         on = inside & (np.abs(pm @ t.normal + t.d) < threshold)
         keep &= ~on
@@ -135,7 +141,8 @@ def object_cloud(image: RGBDImage, box: tuple[float, float, float, float], T_map
     # tolerance follows it, capped at 3 cm
     graze = max(abs(float((T_map_cam[:3, :3] @ ray) @ UP)) / np.linalg.norm(ray), 0.25)
     spacing = stride * float(np.median(pc[:, 2])) / K.fx / graze
-    labels = knn_clusters(pm, min(max(tolerance, 1.5 * spacing), 0.03), 8, min_points, None)
+    w = image.depth.shape[1]
+    labels = grid_clusters(pm, (pix // w) // stride, (pix % w) // stride, min(max(tolerance, 1.5 * spacing), 0.03), min_points)
     k = nearest_cluster_to_ray(pc, labels, ray / np.linalg.norm(ray))
     if k < 0:
         return None

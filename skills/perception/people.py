@@ -46,6 +46,9 @@ from skills.perception.models import Person
 HEAD_WIDTH = (0.11, 0.34)
 LYING_HEAD_Z = 0.8
 CHILD_HEIGHT = 1.45
+DARK_LEVEL = 45
+"""A pixel without depth whose brightest channel is under this (of 255) is a dark surface the
+structured light could not see (black clothes, shoes, glasses), not a hole in the scene."""
 
 
 @dataclass
@@ -58,6 +61,9 @@ class _Frame:
     valid: np.ndarray
     cam: np.ndarray  # camera centre in map
     fx: float
+    z: np.ndarray | None = None  # depth along the optical axis (nan where none)
+    rays: np.ndarray | None = None  # H x W x 3: map-frame offset per metre of depth (R @ [u', v', 1])
+    dark: np.ndarray | None = None  # no depth on a dark surface: the pattern was absorbed
 
 
 @dataclass
@@ -83,7 +89,9 @@ def _cloud(image: RGBDImage) -> _Frame:
     R, t = image.pose[:3, :3].astype(np.float32), image.pose[:3, 3].astype(np.float32)
     xyz = pc @ R.T + t
     hsv = cv2.cvtColor(image.rgb, cv2.COLOR_RGB2HSV)
-    return _Frame(xyz, image.rgb, hsv, valid, image.pose[:3, 3].astype(float), float(K.fx))
+    rays = np.stack(np.broadcast_arrays(u[None, :], v[:, None], np.float32(1.0)), axis=-1) @ R.T
+    dark = ~valid & (cv2.max(cv2.max(image.rgb[..., 0], image.rgb[..., 1]), image.rgb[..., 2]) < DARK_LEVEL)
+    return _Frame(xyz, image.rgb, hsv, valid, image.pose[:3, 3].astype(float), float(K.fx), zz, rays, dark)
 
 
 def _half(image: RGBDImage) -> RGBDImage:
@@ -201,9 +209,11 @@ class PeopleDetector:
         self.min_head_pixels = min_head_pixels
         self.camera = camera
         self.last_parts: list[PersonParts] = []
+        self.last_frame: _Frame | None = None
 
     def detect(self, image: RGBDImage, scan: LaserScan | None = None) -> list[Person]:
         f = _cloud(_half(image))  # 320 x 240 is plenty for bodies and 4x cheaper
+        self.last_frame = f
         heads = find_heads(f, max(8, self.min_head_pixels // 4))
         self.last_parts = []
         if not heads:
@@ -213,10 +223,11 @@ class PeopleDetector:
         legs = leg_clusters(scan) if scan is not None else []
         people = []
         taken = np.zeros(f.valid.shape, bool)
+        holes = cv2.connectedComponents(f.dark.astype(np.uint8), connectivity=8) if f.dark is not None and f.dark.any() else None
         for centre, r, blob in heads:
             if taken[blob].mean() > 0.5:  # skin on a body already found (a bare arm): not another person
                 continue
-            parts = self._body(f, labels, adjacency, centre, r, blob)
+            parts = self._body(f, labels, adjacency, centre, r, blob, holes)
             taken |= parts.mask
             person = self._describe(f, parts, image.stamp)
             if legs and person.pose == "standing":
@@ -229,42 +240,106 @@ class PeopleDetector:
         return people
 
     # -- the body ------------------------------------------------------------------------
-    def _body(self, f: _Frame, labels: np.ndarray, adjacency: set, centre: np.ndarray, r: float, blob: np.ndarray) -> PersonParts:
+    def _body(self, f: _Frame, labels: np.ndarray, adjacency: set, centre: np.ndarray, r: float, blob: np.ndarray,
+              holes: tuple[int, np.ndarray] | None = None) -> PersonParts:
         h0 = float(np.clip(2 * r / 0.13, 1.0, 2.1))
-        xyz = f.xyz
-        dxy = np.hypot(xyz[..., 0] - centre[0], xyz[..., 1] - centre[1])
         lying = centre[2] < LYING_HEAD_Z
-        if lying:
-            # the body lies on the mattress, whose top is ~12 cm under the head's centre: keep above it
-            # and a lying body is no thicker than the torso (a headboard or a wall reaches higher)
-            inside = (np.linalg.norm(xyz - centre, axis=-1) < 1.05 * h0) & (xyz[..., 2] < centre[2] + 0.16) & \
-                     (xyz[..., 2] > centre[2] - 0.105)
-        else:
-            inside = (dxy < 0.55 * h0) & (xyz[..., 2] < centre[2] + 0.3 * h0) & (xyz[..., 2] > 0.03)
-        inside &= f.valid
+
+        def envelope(xyz: np.ndarray, dark: bool = False) -> np.ndarray:
+            if lying:
+                # the body lies on the mattress, whose top is ~12 cm under the head's centre: keep above it
+                # and a lying body is no thicker than the torso (a headboard or a wall reaches higher);
+                # a dark part is no mattress, and its stand-in depth (the head's) drops its side lower
+                return (np.linalg.norm(xyz - centre, axis=-1) < 1.05 * h0) & (xyz[..., 2] < centre[2] + 0.16) & \
+                       (xyz[..., 2] > centre[2] - (0.25 if dark else 0.105))
+            dxy = np.hypot(xyz[..., 0] - centre[0], xyz[..., 1] - centre[1])
+            return (dxy < 0.55 * h0) & (xyz[..., 2] < centre[2] + 0.3 * h0) & (xyz[..., 2] > 0.03)
+
+        share = 0.7 if lying else 0.85
+        inside = envelope(f.xyz) & f.valid
         n = int(labels.max()) + 1
         total = np.bincount(labels.ravel(), minlength=n)
         within = np.bincount(labels.ravel(), weights=inside.ravel().astype(float), minlength=n)
-        good = (within >= (0.7 if lying else 0.85) * total) & (total >= 8)
+        good = (within >= share * total) & (total >= 8)
         good[0] = False
         seeds = set(np.unique(labels[blob]).tolist()) - {0}
         # grow from the head's parts through touching parts that lie inside the envelope
         # a seed part that is not inside (the head touching a pillow of its colour) is not taken
         # whole: the skin blob stands for it, and growth still starts from it
         keep = {s for s in seeds if good[s]}
-        frontier = list(seeds)
         nbrs: dict[int, list[int]] = {}
         for a, b in adjacency:
             nbrs.setdefault(a, []).append(b)
-        while frontier:
-            a = frontier.pop()
-            for b in nbrs.get(a, ()):
-                if b not in keep and b not in seeds and good[b]:
-                    keep.add(b)
-                    frontier.append(b)
+
+        def grow(frontier: list[int]) -> None:
+            while frontier:
+                a = frontier.pop()
+                for b in nbrs.get(a, ()):
+                    if b not in keep and b not in seeds and good[b]:
+                        keep.add(b)
+                        frontier.append(b)
+
+        grow(list(seeds))
         mask = np.isin(labels, list(keep)) | blob
         mask &= f.valid
-        return PersonParts(centre, r, mask, np.zeros(3), {"h0": round(h0, 2), "mask_px": int(mask.sum())})
+        filled = 0
+        if holes is not None and holes[0] > 1:
+            mask, filled = self._dark_parts(f, labels, good, keep, seeds, grow, mask, holes, envelope, share)
+        return PersonParts(centre, r, mask, np.zeros(3), {"h0": round(h0, 2), "mask_px": int(mask.sum()), "dark_px": filled})
+
+    @staticmethod
+    def _dark_parts(f: _Frame, labels: np.ndarray, good: np.ndarray, keep: set, seeds: set, grow, mask: np.ndarray,  # type: ignore[no-untyped-def]
+                    holes: tuple[int, np.ndarray], envelope, share: float) -> tuple[np.ndarray, int]:
+        """Black clothes return no depth: dark depth holes touching the body become body parts.
+
+        A hole touching the body is given the depth of the nearest body pixel (a shirt or a pair of
+        trousers is about as far as the skin and cloth around it), its points are made from that
+        depth, and it is taken when its points lie inside the body's envelope, as a part with depth
+        is; parts with depth touching a taken hole are grown from as before (a black shirt joins
+        the head to the trousers). Taken pixels get their stand-in depth in the frame's cloud.
+        """
+        n_h, hole_lab = holes
+        done: set[int] = set()
+        filled = 0
+        k5, k3 = np.ones((5, 5), np.uint8), np.ones((3, 3), np.uint8)
+        for it in range(3):
+            # two pixels of slack from the body grown with depth (the hole's rim may be an edge
+            # pixel), one from a hole taken before (a stand's foot beside a dark shoe stays out)
+            ring = cv2.dilate(mask.astype(np.uint8), k5 if it == 0 else k3) > 0
+            cand = set(np.unique(hole_lab[ring]).tolist()) - {0} - done
+            if not cand:
+                break
+            done |= cand
+            sel = np.isin(hole_lab, list(cand))
+            src = (~mask).astype(np.uint8)
+            _, nearest = cv2.distanceTransformWithLabels(src, cv2.DIST_L2, 3, labelType=cv2.DIST_LABEL_PIXEL)
+            lut = np.concatenate([[np.nan], f.z[mask]]).astype(np.float32)
+            z = lut[nearest[sel]]
+            xyz = f.cam.astype(np.float32) + f.rays[sel] * z[:, None]
+            ok = envelope(xyz, True) & np.isfinite(z)
+            lab = hole_lab[sel]
+            tot = np.bincount(lab, minlength=n_h)
+            inn = np.bincount(lab, weights=ok.astype(float), minlength=n_h)
+            take = (inn >= share * np.maximum(tot, 1)) & (tot >= 8)
+            # what lies on the floor is not taken (a dark mat, a stand's foot; the shoes go with them)
+            taken = take[lab] & ok & (xyz[:, 2] > 0.08)
+            if not taken.any():
+                break
+            idx = np.flatnonzero(sel.ravel())[taken]
+            f.xyz.reshape(-1, 3)[idx] = xyz[taken]
+            f.z.ravel()[idx] = z[taken]
+            f.valid.ravel()[idx] = True
+            new = np.zeros_like(mask)
+            new.ravel()[idx] = True
+            filled += int(taken.sum())
+            mask |= new
+            # parts with depth that the taken holes touch: grown from as the head's parts are
+            touch = cv2.dilate(new.astype(np.uint8), k3) > 0
+            more = [int(p) for p in np.unique(labels[touch]) if p != 0 and good[p] and p not in keep and p not in seeds]
+            keep.update(more)
+            grow(more)
+            mask |= np.isin(labels, list(keep)) & f.valid
+        return mask, filled
 
     def _describe(self, f: _Frame, parts: PersonParts, stamp: float) -> Person:
         c, r = parts.head, parts.radius
@@ -297,12 +372,20 @@ class PeopleDetector:
             if torso.sum() > 30:
                 q = rel[torso][:, :2]
                 q = q - q.mean(axis=0)
-                _, _, vt = np.linalg.svd(q, full_matrices=False)
+                _, sv, vt = np.linalg.svd(q, full_matrices=False)
                 across = vt[0]
                 perp = np.array([-across[1], across[0], 0.0])
                 if np.dot(perp, forward) < 0:
                     perp = -perp
-                if abs(np.dot(perp, forward)) > 0.5:  # agree within 60 degrees, else keep the face's
+                feats["shoulder_line"] = round(float(sv[0] / max(sv[1], 1e-9)), 2)
+                if sv[0] > 2.5 * sv[1]:
+                    # a clear shoulder line is the surer axis (an arm raised beside the head puts
+                    # sleeve among the hair and turns the face's estimate); the face or, when it is
+                    # seen, the camera's side says which way along it
+                    if face_seen and abs(np.dot(perp, to_cam)) > 0.3:
+                        perp = perp if np.dot(perp, to_cam) > 0 else -perp
+                    forward = perp
+                elif abs(np.dot(perp, forward)) > 0.5:  # agree within 60 degrees, else keep the face's
                     forward = perp
         left = np.array([-forward[1], forward[0], 0.0])
         parts.forward = forward
@@ -332,12 +415,21 @@ class PeopleDetector:
             # below seat height (0.42 m) a standing person is two legs under the head and a seated
             # one two shins a thigh's length in front of it; hanging hands stay above that height
             lower = (pts[:, 2] < 0.42) & (pts[:, 2] > 0.05)
-            reach = float(np.percentile(horiz[lower], 80)) if lower.sum() >= 25 else None
+            stand_in = f.dark[parts.mask] if f.dark is not None else np.zeros(len(pts), bool)
+            real = lower & ~stand_in
+            limit = 0.21
+            if real.sum() >= 25:
+                reach = float(np.percentile(horiz[real], 80))
+            else:
+                # dark trousers have no depth: their stand-in depth (the nearest body pixel's, often
+                # the torso's front) puts standing legs a little further out, hence the wider limit
+                reach = float(np.percentile(horiz[lower], 80)) if lower.sum() >= 25 else None
+                limit = 0.22
             feats["lower_reach"] = reach
             if reach is None:
                 sitting = (top + 0.02) / h_head < 0.8
             else:
-                sitting = reach > 0.21
+                sitting = reach > limit
             pose = "sitting" if sitting else "standing"
             height = float(np.clip(top + 0.02, 1.0, 2.1)) if pose == "standing" else h_head
             k = height / 1.7
@@ -399,8 +491,11 @@ class PeopleDetector:
                 out = float(s_lat[up][i])
                 feats[f"{word}_rise"], feats[f"{word}_out"] = rise, out
                 if rise > 0.3 * k:
-                    score = rise - 0.5 * out
-                    g = f"raising_{word}_arm" if score > 0.36 * k else "waving"
+                    # a raised arm goes up (rise in body scale) and hardly out from the shoulder
+                    # joint (~0.19 m off the middle at any height: a child's arm is shorter, its
+                    # shoulders not much narrower); a waving one is bent out to the side
+                    score = rise / k - 0.25 * (out - 0.19) / rise
+                    g = f"raising_{word}_arm" if score > 0.435 else "waving"
                     if best is None or rise > best[0]:
                         best = (rise, g)
         if best is not None:

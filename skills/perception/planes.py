@@ -147,6 +147,13 @@ class PlaneTrack:
     frames: int = 1
     last_seen: float = 0.0
     inliers: int = 0
+    _bounds: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
+
+    def bounds(self) -> tuple[np.ndarray, np.ndarray]:
+        """The axis-aligned box of the points it holds (cached; :meth:`PlaneTracker._absorb` resets it)."""
+        if self._bounds is None:
+            self._bounds = (self.points.min(axis=0), self.points.max(axis=0))
+        return self._bounds
 
     def model(self) -> Plane:
         n = self.normal
@@ -197,6 +204,7 @@ class PlaneTracker:
         if n @ t.normal < 0:
             n, d = -n, -d
         t.normal, t.d, t.points = n, d, both
+        t._bounds = None
         t.frames += 1
         t.last_seen = stamp
         t.inliers = len(pts)

@@ -24,10 +24,6 @@ from skills.perception.models import Detection, ObjectPose
 from skills.perception.objects import object_cloud, object_pose
 from skills.perception.planes import PlaneTracker
 
-DETECTOR_OVERRIDES: dict[str, Any] = {}
-"""Detector instances by name that take precedence over the ``homebot.detectors`` registry: the
-seam through which a test puts a detector built outside skills/ (one that needs the backend) in place."""
-
 _SCENES: dict[int, tuple[Any, "Scene"]] = {}
 
 
@@ -46,14 +42,15 @@ class Scene:
     memory: ObjectMemory = field(default_factory=ObjectMemory)
     detectors: dict[str, Any] = field(default_factory=dict)
     last: Frame | None = None
+    robot: Any = None
 
     def detector(self, name: str, where: str | None = None) -> Any:
-        if name in DETECTOR_OVERRIDES:
-            return DETECTOR_OVERRIDES[name]
+        """The robot's detector back end ``name``, loaded once; a back end that needs to know the
+        robot (sim's ``oracle`` finds its simulator through it) gets it from ``load_detector``."""
         if name not in self.detectors:
             from skills.perception.detectors import load_detector
 
-            self.detectors[name] = load_detector(name, where=where)
+            self.detectors[name] = load_detector(name, where=where, robot=self.robot)
         return self.detectors[name]
 
     def perceive(self, robot: Any, detector: Any, refine: str = "icp", min_score: float = 0.3,
@@ -86,7 +83,7 @@ def scene_for(robot: Any, world_path: str | Path | None = None) -> Scene:
     hit = _SCENES.get(key)
     if hit is not None and hit[0] is robot:
         return hit[1]
-    scene = Scene(library=load_library(world_path))
+    scene = Scene(library=load_library(world_path), robot=robot)
     _SCENES[key] = (robot, scene)
     while len(_SCENES) > 8:
         _SCENES.pop(next(iter(_SCENES)))

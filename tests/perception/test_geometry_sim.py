@@ -5,6 +5,7 @@ stands, handle grasp points of the drawer cabinet, table surfaces."""
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -15,7 +16,6 @@ pytest.importorskip("pybullet")
 from engine.node import SkillNode  # noqa: E402
 from engine.runner import Runner  # noqa: E402
 from sim.backend import SimBackend  # noqa: E402
-from sim.oracle_detector import OracleDetector  # noqa: E402
 from skills.perception import scene as scene_mod  # noqa: E402
 
 
@@ -43,10 +43,8 @@ def _look(b, target):
 @pytest.fixture(scope="module")
 def table():
     b = SimBackend("hsr", seed=3, people=False, echo=None, start=(2.35, 6.2, 180))
-    scene_mod.DETECTOR_OVERRIDES["oracle"] = OracleDetector(b, min_pixels=150)
     _look(b, [1.5, 6.2, 0.75])
     yield b
-    scene_mod.DETECTOR_OVERRIDES.pop("oracle", None)
     b.close()
 
 
@@ -105,6 +103,35 @@ def test_detect_surfaces_finds_the_table_top(table):
     assert abs(math.remainder(s.approach_yaw - math.pi, 2 * math.pi)) < math.radians(10)
     assert all(o.label == "unknown" and len(o.grasp_points) >= 1 for o in bb.get("unknown_objects"))
     assert len(bb.get("unknown_objects")) >= 2  # the moved cup may touch its neighbour
+
+
+def test_oracle_detector_boxes_what_the_camera_really_saw(table):
+    """The capture is posed from the localiser's estimate; the oracle's segmentation must still be
+    of the picture really rendered (the true pose), not shifted by the localisation error."""
+    from robots.hal import Pose2D
+    from skills.perception.detectors import load_detector
+
+    b = table
+    true = b.oracle.robot_pose()
+    est0 = b.robot.base.pose
+    b.robot.base.set_initial_pose(Pose2D(true.x + 0.08, true.y - 0.06, true.yaw + 0.03), 0.001, 0.001)
+    try:
+        img = b.robot.camera.capture()
+        assert img.segmentation is None
+        det = load_detector("oracle", robot=b.robot)  # as the skills load it: sim finds the backend
+        got = {d.label: d.box for d in det.detect(img)}
+        truth = {d.label: d.box for d in det.detect(b.oracle.segmentation())}  # rendered at the true pose
+        assert len(truth) >= 2 and set(got) == set(truth)
+        assert all(np.abs(np.subtract(got[k], truth[k])).max() <= 1.0 for k in truth), (got, truth)
+        # rendered at the believed pose instead, the boxes would move by many pixels
+        from sim.sensors import render
+
+        mount = b.robot.camera._mount  # noqa: SLF001
+        _, _, seg = render(b.pc, img.pose, img.intrinsics, mount.near, mount.far, b.robot.renderer, True)
+        shifted = {d.label: d.box for d in det.detect(dataclasses.replace(img, segmentation=seg))}
+        assert max(np.abs(np.subtract(shifted[k], truth[k])).max() for k in truth if k in shifted) > 5
+    finally:
+        b.robot.base.set_initial_pose(est0, 0.01, 0.01)
 
 
 def test_drawer_handles_in_the_camera_frame():

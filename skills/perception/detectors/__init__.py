@@ -47,13 +47,16 @@ def detector_names() -> list[str]:
     return sorted({ep.name for ep in entry_points(group=GROUP)})
 
 
-def load_detector(name: str = "default", *, where: str | None = None, **options: Any) -> Detector:
+def load_detector(name: str = "default", *, where: str | None = None, robot: Any = None, **options: Any) -> Detector:
     """The detector registered as ``name``, built with ``options`` (e.g. ``model=``, ``score_threshold=``).
 
     Args:
         name: entry-point alias in ``homebot.detectors``.
         where: where the name came from (``mission.yaml:12:9``, ``--detector``), put in front of
             the error so the user sees which line to fix.
+        robot: the robot whose captures the detector will see; handed to a back end whose factory
+            has a ``robot`` parameter (sim's ``oracle`` finds its simulator through it), so a skill
+            loads every back end the same way without knowing what one needs.
         options: keyword options passed to the back end's factory.
 
     Raises:
@@ -77,6 +80,8 @@ def load_detector(name: str = "default", *, where: str | None = None, **options:
             f"{prefix}detector {name!r} could not be loaded: {exc}",
             hint="reinstall homebot with `pip install -e .` or install the missing package",
         ) from exc
+    if robot is not None and _takes_robot(factory):
+        options = {**options, "robot": robot}
     try:
         detector = factory(**options)
     except TypeError as exc:
@@ -91,3 +96,14 @@ def load_detector(name: str = "default", *, where: str | None = None, **options:
             hint="a homebot.detectors entry point must return an object with `name` and `detect(image)`",
         )
     return detector
+
+
+def _takes_robot(factory: Any) -> bool:
+    """Whether a back end's factory names a ``robot`` parameter (``**options`` alone does not count:
+    a back end that passes its options on to a model would choke on a robot)."""
+    import inspect
+
+    try:
+        return "robot" in inspect.signature(factory).parameters
+    except (TypeError, ValueError):
+        return False
