@@ -22,7 +22,7 @@ import numpy as np
 from pydantic import Field
 
 from engine.skill import FAILED, SUCCEEDED
-from robots.hal import Pose2D
+from robots.hal import Pose2D, normalize_angle
 from skills.manipulation.approach import plan_approach
 from skills.manipulation.body import R_HORIZONTAL, Body, rz, to_base, to_map
 from skills.manipulation.drawers import (
@@ -60,7 +60,12 @@ def holding_something(body: Body) -> bool:
     For a shallow handle the tips may wrap behind the bar, so the measure is the distance from
     the fully closed reading, not a positive gap."""
     g = body.desc.gripper
-    return body.gap() - g.opening(g.command_range[0]) > 0.012
+    return body.gap() - g.opening(g.command_range[0]) > HOLD_MIN.get(g.kind, 0.01)
+
+
+HOLD_MIN = {"hsr_hand": 0.012, "parallel": 0.003}
+"""Finger reading above fully closed (m) that means a bar is in the hand: the HSR's fingers wrap a
+bar with their tips, a parallel gripper's pads stop at the bar with the reading a few mm open."""
 
 
 async def go_to_location(sk, body: Body, location: str, back: float = 0.0) -> str | None:  # type: ignore[no-untyped-def]
@@ -277,4 +282,256 @@ class CloseDrawer(ManipulationSkill):
         return SUCCEEDED
 
 
-del to_base, to_map
+
+async def track_odom(body: Body, poses: list[Pose2D], dt: float, guard=None) -> str:  # type: ignore[no-untyped-def]
+    """Track the timed base poses ``poses`` (``map``, one every ``dt`` s) by wheel odometry from
+    the frame frozen now (a door swinging through the lidar's view must not move the frame under
+    a hand that holds it): feed-forward velocity plus feedback, in the base frame.
+    ``"done"``, ``"guard"``."""
+    base = body.robot.base
+    T = body.map_to_odom() if body.frozen is None else body.frozen
+    odo = [T.compose(p) for p in poses]
+    clock = body.sk.ctx.clock
+    t0 = clock.now()
+    held = 0
+    while True:
+        tau = clock.now() - t0
+        k = min(int(tau / dt), len(odo) - 2)
+        f = min(1.0, (tau - k * dt) / dt)
+        a, b = odo[k], odo[k + 1]
+        dyaw = math.remainder(b.yaw - a.yaw, 2 * math.pi)
+        ref = Pose2D(a.x + f * (b.x - a.x), a.y + f * (b.y - a.y), a.yaw + f * dyaw)
+        ff = np.array([(b.x - a.x) / dt, (b.y - a.y) / dt, dyaw / dt]) if tau < dt * (len(odo) - 1) else np.zeros(3)
+        o = base.odometry
+        vx = ff[0] + 2.0 * (ref.x - o.x)
+        vy = ff[1] + 2.0 * (ref.y - o.y)
+        wz = ff[2] + 2.0 * math.remainder(ref.yaw - o.yaw, 2 * math.pi)
+        c, s = math.cos(o.yaw), math.sin(o.yaw)
+        base.command_velocity(c * vx + s * vy, -s * vx + c * vy, wz)
+        held = held + 1 if guard is not None and guard() else 0
+        if held >= 3:  # three ticks in a row: a start's jolt is not a door that holds
+            base.stop()
+            return "guard"
+        end = odo[-1]
+        if tau > dt * (len(odo) - 1) and (math.hypot(end.x - o.x, end.y - o.y) < 0.01 or tau > dt * len(odo) + 3.0):
+            break
+        await body.sk.next_tick()
+    base.stop()
+    for _ in range(3):
+        await body.sk.next_tick()
+    return "done"
+
+
+async def grasp_bar(sk, body: Body, h: np.ndarray, yaw: float, R: np.ndarray, centre_axis, what: str,  # type: ignore[no-untyped-def]
+                    back_off: dict[str, float] = BACK_OFF) -> str | None:
+    """Put the part-open hand on a handle bar at ``h`` by touch and close on it (the drawer's
+    routine, for any bar standing proud of a front facing the robot). None when the hand holds
+    it, else the failure message."""
+    fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    grip = Grip(what, R, h + 0.02 * fwd, -0.12 * fwd, np.zeros(3))
+    goal = plan_approach(body, grip, yaw, Surface(height=float(h[2]), centre=h.tolist(), edge_point=h.tolist()))
+    if goal is None:
+        return "not_reachable: no base pose reaches the handle"
+    if await body.base_to(Pose2D(goal.x - 0.2 * fwd[0], goal.y - 0.2 * fwd[1], goal.yaw)) != "done":
+        return "not_reachable: the base did not reach the handle"
+    await body.open_hand(angle_for_gap(body.desc.gripper, HANDLE_GAP))
+    # an arm that moves in a vertical plane reaches sideways only by the base: put that plane
+    # through the handle first (the base stops within a centimetre or so of its goal)
+    side = float(to_base(body.base_pose(), h)[1] - float(getattr(body.kin, "arm_plane_offset", 0.0)))
+    if abs(side) > 0.004:
+        await creep(body, (0.0, math.copysign(1.0, side)), 0.03, abs(side), timeout=5.0)
+    if (r := await stage(body, Grip(what, R, h - 0.25 * fwd, np.zeros(3), np.zeros(3)))) != "done":
+        at = np.round(to_base(body.base_pose(), h - 0.25 * fwd), 2).tolist()
+        return f"not_reachable: the hand cannot reach the handle's height ({r}; tip {at} from the base)"
+    await sk.sleep(0.3)
+    # the arm alone misses sideways by its dropped base yaw: the base steps sideways until the
+    # finger tips (forward kinematics) are in line with the bar
+    side = float(to_base(body.base_pose(), h)[1] - body.tip()[1])
+    if abs(side) > 0.004:
+        await creep(body, (0.0, math.copysign(1.0, side)), 0.03, abs(side), timeout=5.0)
+    body.zero_ft()
+    r, _ = await creep(body, (1.0, 0.0), 0.04, 0.45, guard=lambda: force_n(body) > TOUCH_N)
+    if r != "guard":
+        await arm_back(body)
+        return f"grasp_failed: the finger tips felt no {what} front"
+    await body.shift(to_base_dir(body, -back_off[body.desc.gripper.kind] * fwd), speed=0.02)
+    await sk.sleep(0.2)
+    body.zero_ft()
+    await body.close_hand()
+    await sk.sleep(0.3)
+    if not holding_something(body):
+        await body.open_hand()
+        await arm_back(body)
+        return f"grasp_failed: the fingers closed on nothing (gap {body.gap() * 1000:.0f} mm)"
+    await centre_on(body, (1.0, 0.0, 0.0))  # along the approach: the closing fingers push or pull the palm
+    left = await centre_on(body, centre_axis)
+    sk.ctx.log(f"{sk.name}: closed on the {what} handle, {left:.0f} N left after centring")
+    return None
+
+
+FRIDGE_BACK_OFF = {"hsr_hand": 0.028, "parallel": 0.016}
+"""As ``BACK_OFF``, for a refrigerator's thicker upright bar: the HSR's tips close in its back half."""
+
+
+async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float | None) -> float | None:  # type: ignore[no-untyped-def]
+    """The door's opening angle seen in depth (``fridge.leaf_angle``), looking where the leaf is
+    expected (``expected`` rad of signed turn about the hinge; None: straight ahead of the robot,
+    which faces the leaf after opening), then at the hinge."""
+    from skills.manipulation.fridge import leaf_angle
+
+    b = body.base_pose()
+    if expected is not None:
+        a0 = math.atan2(frame.along[1], frame.along[0]) + expected
+        first = np.array([hinge[0] + 0.45 * math.cos(a0), hinge[1] + 0.45 * math.sin(a0), 0.9])
+    else:
+        first = np.array([b.x + 0.8 * math.cos(b.yaw), b.y + 0.8 * math.sin(b.yaw), 0.9])
+    for target in (first, np.array([hinge[0], hinge[1], 0.9])):
+        await aim(sk, target, body)
+        await sk.sleep(0.2)
+        ang = leaf_angle(body.local_image(sk.ctx.robot.camera.capture()), frame)
+        if ang is not None:
+            return ang
+    return None
+
+
+class FridgeParams(_P):
+    location: str = Field("refrigerator", description="the refrigerator's location in the world (its annotation gives the hinge side)")
+    arc_deg: float = Field(72.0, ge=20.0, le=110.0, description="how far the whole body turns about the hinge holding the handle")
+
+
+class OpenFridge(ManipulationSkill):
+    """4.4.3: grasp the refrigerator's handle by touch, then turn the whole robot about the
+    hinge axis with the arm held still (the gripper keeps a constant distance and angle from the
+    hinge) through the magnetic seal's pull and on to ``arc_deg``; let go and step back, then
+    measure the leaf's angle in depth. ``door_stuck`` when the door does not follow."""
+
+    name = "open_fridge"
+    Params = FridgeParams
+    outcomes = (SUCCEEDED, "door_stuck", "not_found", "not_reachable", "grasp_failed", FAILED)
+    outputs = {"fridge.angle": float}
+    requires = ("base", "arm", "gripper", "wrist_ft", "camera")
+
+    async def run(self) -> str:
+        from skills.manipulation.fridge import about_hinge, find_fridge_handle, fridge_frame
+
+        if self.ctx.world_path is None:
+            return self.fail(FAILED, "no world file: the refrigerator is unknown")
+        try:
+            frame = fridge_frame(self.ctx.world_path, self.params.location)
+        except KeyError as exc:
+            return self.fail(FAILED, str(exc.args[0]))
+        body = self.body()
+        robot = self.ctx.robot
+        err = await go_to_location(self, body, self.params.location)
+        if err is not None:
+            return self.fail("not_reachable", err)
+        await aim(self, np.array([*frame.front, 0.95]), body)
+        await self.sleep(0.2)
+        got = find_fridge_handle(robot.camera.capture(), frame)
+        if got is None:
+            return self.fail("not_found", f"no handle seen on the {frame.name}'s door")
+        h, plane = got
+        # the hinge one door thickness behind the *measured* front
+        hinge = frame.hinge + plane * frame.normal
+        self.ctx.log(f"open_fridge: handle at {np.round(h, 3).tolist()}, front {plane * 100:+.0f} cm off the map's")
+        yaw = math.atan2(-frame.normal[1], -frame.normal[0])
+        R = rz(yaw) @ R_HORIZONTAL  # fingers either side of the upright bar
+        err = await grasp_bar(self, body, h, yaw, R, (0.0, 1.0, 0.0), "door", FRIDGE_BACK_OFF)
+        if err is not None:
+            outcome, _, msg = err.partition(": ")
+            await stow(self, body)
+            return self.fail(outcome, msg)
+        body.freeze()
+        b0 = body.base_pose()
+        sign = frame.opening_sign()
+        arc = math.radians(self.params.arc_deg)
+        n = max(2, int(self.params.arc_deg / 2))
+        poses = [about_hinge(hinge, b0, sign * arc * k / n) for k in range(n + 1)]
+        # the seal's pull is felt at the start; a door that does not follow pulls the arm apart
+        body.zero_ft()
+        r = await track_odom(body, poses, 0.3, guard=lambda: force_n(body) > 70.0 or not holding_something(body))
+        still = holding_something(body)
+        self.ctx.log(f"open_fridge: arc about the hinge ended ({r}), {'holding' if still else 'the hand let go'}")
+        await body.open_hand()
+        await leave(self, body, 0.2)
+        ang = await look_at_leaf(self, body, frame, hinge, None)
+        self.write("fridge.angle", float(ang) if ang is not None else 0.0)
+        self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
+        if ang is None or ang < math.radians(20):
+            return self.fail("door_stuck", f"the {frame.name}'s door did not follow the hand ({r})")
+        return SUCCEEDED
+
+
+class CloseFridgeParams(_P):
+    location: str = Field("refrigerator", description="the refrigerator's location in the world (its annotation gives the hinge side)")
+
+
+class CloseFridge(ManipulationSkill):
+    """Measure how far the refrigerator's door stands open (the leaf's points about the hinge, in
+    depth), stand on its outer side a little ahead of it with the closed hand at the height of the
+    handle, and turn the whole robot about the hinge back to shut: the hand meets the leaf and
+    pushes it into the magnetic seal. Shut when the camera sees no leaf off the front."""
+
+    name = "close_fridge"
+    Params = CloseFridgeParams
+    outcomes = (SUCCEEDED, "door_stuck", "not_found", "not_reachable", FAILED)
+    requires = ("base", "arm", "gripper", "wrist_ft", "camera")
+
+    async def run(self) -> str:
+        from skills.manipulation.fridge import DOOR_T, about_hinge, fridge_frame
+
+        if self.ctx.world_path is None:
+            return self.fail(FAILED, "no world file: the refrigerator is unknown")
+        try:
+            frame = fridge_frame(self.ctx.world_path, self.params.location)
+        except KeyError as exc:
+            return self.fail(FAILED, str(exc.args[0]))
+        body = self.body()
+        robot = self.ctx.robot
+        await stow(self, body)
+        ang = await look_at_leaf(self, body, frame, frame.hinge, None)
+        if ang is None:
+            return self.fail("not_found", f"no open door of the {frame.name} in view")
+        self.ctx.log(f"close_fridge: the door is {math.degrees(ang):.0f} deg open")
+        sign = frame.opening_sign()
+        yaw = math.atan2(-frame.normal[1], -frame.normal[0])
+        R = rz(yaw) @ R_HORIZONTAL
+        tip0 = np.array([*(frame.hinge + (DOOR_T + 0.005) * frame.normal + 0.40 * frame.along), 1.0])
+        fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+        grip = Grip("push", R, tip0, -0.1 * fwd, np.zeros(3))
+        p0 = plan_approach(body, grip, yaw, Surface(height=1.0, centre=tip0.tolist(), edge_point=tip0.tolist()))
+        if p0 is None:
+            return self.fail("not_reachable", "no base pose reaches the door's face")
+        ahead = ang + math.radians(4.0)  # a little ahead of the leaf: the hand starts off its face
+        start = about_hinge(frame.hinge, p0, sign * ahead)
+        if await body.base_to(start) != "done":
+            bp = body.base_pose()
+            facing = normalize_angle(bp.yaw - (yaw + sign * ang))
+            if abs(facing) > math.radians(35.0):
+                return self.fail("not_reachable", "the base did not reach the open door's outer side")
+            self.ctx.log("close_fridge: pushing from here (the outer side's start pose is not free)")
+        await body.close_hand()
+        off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+        if await body.to_pose(body.palm_for_tip(R_HORIZONTAL, [0.35, off, 1.0])) not in ("done", "stalled"):
+            await stow(self, body)
+            return self.fail("not_reachable", "the hand cannot reach out at the handle's height")
+        await self.sleep(0.3)
+        body.zero_ft()
+        # a free-swinging leaf gives at a light touch: feel for it gently
+        r, _ = await creep(body, (1.0, 0.0), 0.03, 0.35, guard=lambda: force_n(body) > 1.2)
+        if r != "guard":
+            self.ctx.log("close_fridge: the hand felt no door in reach; turning back about the hinge from here")
+        body.freeze()
+        b_touch = body.base_pose()
+        n = max(2, int(math.degrees(ang) / 2))
+        total = ang + math.radians(2.0)
+        poses = [about_hinge(frame.hinge, b_touch, -sign * total * k / n) for k in range(n + 1)]
+        body.zero_ft()
+        r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
+        self.ctx.log(f"close_fridge: the sweep back about the hinge ended ({r})")
+        await arm_back(body, 0.06)
+        await leave(self, body, 0.25)
+        left = await look_at_leaf(self, body, frame, frame.hinge, 0.0)
+        if left is not None and left > math.radians(6.0):
+            return self.fail("door_stuck", f"the {frame.name}'s door is still {math.degrees(left):.0f} deg open")
+        return SUCCEEDED
