@@ -15,6 +15,8 @@ The rules:
 - the bed's head is against the wall, a bedside table beside the head; the counter, the sink
   and the refrigerator share a kitchen wall; the coffee table stands in front of the couch;
 - a free-standing table keeps 0.6 m behind its chairs so they can be pulled out;
+- objects on a table, counter or cabinet top stand 0.04-0.14 m behind its front edge (the
+  edge the approach pose faces), spread along it, as a person sets things down;
 - every approach pose stands 0.45 m (refrigerator 0.7 m, drawer cabinet 0.6 m: their doors and
   drawers swing out) in front of the piece, facing it, at least 0.40 m from any other piece and
   wall, so the MSR-1's 0.336 m circumscribed circle fits as well as the HSR's 0.215 m;
@@ -55,7 +57,7 @@ def point_polygon_distance(p: np.ndarray, poly: np.ndarray) -> float:
     dy = max(poly[:, 1].min() - p[1], 0.0, p[1] - poly[:, 1].max())
     return math.hypot(dx, dy)
 
-GENERATOR_VERSION = 1
+GENERATOR_VERSION = 2
 """Bumped whenever the same seed would give another home (caches keyed by it are then stale)."""
 
 T = 0.1  # wall thickness
@@ -93,6 +95,12 @@ def _rot_box(x: float, y: float, yaw_deg: float, sx: float, sy: float) -> Poly:
 
 def _r(v: float) -> float:
     return round(float(v), 3)
+
+
+def _sideboard_height(rng: random.Random) -> float:
+    """A hall cabinet's or a cupboard's top: 0.75-0.85 m, as sideboards and shoe cabinets are (a
+    kitchen counter stays at the standard 0.9 m; the HSR's pick stalls on 0.9 m tops today)."""
+    return round(rng.uniform(0.75, 0.85), 2)
 
 
 class _Home:
@@ -342,7 +350,7 @@ class _Home:
                      (r.x0 + 1.2, cy, 180.0), "entrance", False)
         self.start = (_r(r.x0 + 1.2), _r(cy), 0.0)
         self.against_wall(r, "coat_rack", "coat_rack", (0.4, 0.4, 1.75), placement=False, colour="dark wood", gap=0.5)
-        return self.against_wall(r, "hall_cabinet", "cabinet", (0.4, round(self.rng.uniform(0.8, 1.2), 2), 0.9)) is not None
+        return self.against_wall(r, "hall_cabinet", "cabinet", (0.4, round(self.rng.uniform(0.8, 1.2), 2), _sideboard_height(self.rng))) is not None
 
     def _kitchen(self, r: _Room) -> bool:
         rng = self.rng
@@ -451,13 +459,13 @@ class _Home:
     def _guest(self, r: _Room) -> bool:
         if not self._bedroom(r, role="guest_bed", width=0.9):
             return False
-        self.against_wall(r, "cupboard", "cabinet", (0.45, 1.0, 0.9))
+        self.against_wall(r, "cupboard", "cabinet", (0.45, 1.0, _sideboard_height(self.rng)))
         return True
 
     def _dining(self, r: _Room) -> bool:
         if self.free_table(r, "dining_table", (0.9, round(self.rng.uniform(1.4, 1.8), 2), 0.75), chairs=2) is None:
             return False
-        self.against_wall(r, "cupboard", "cabinet", (0.45, 1.2, 0.9))
+        self.against_wall(r, "cupboard", "cabinet", (0.45, 1.2, _sideboard_height(self.rng)))
         return True
 
     def _den(self, r: _Room) -> bool:
@@ -488,6 +496,33 @@ def _surfaces(kind: str, height: float) -> list[str]:
     return ["top"]
 
 
+FRONT_KINDS = ("table", "counter", "cabinet", "drawer_cabinet")
+"""Pieces whose top holds objects near the edge the robot stands at (local +x: every approach pose
+is in front of its piece's +x face)."""
+FRONT_DEPTH = (0.04, 0.14)
+"""How far behind the front edge an object's near side stands, metres: where a person sets a
+thing down on a counter or a table they stand at, and where the arm reaches from the approach
+pose over the edge (the one-room manipulation scenes put objects 0.1-0.2 m in)."""
+
+
+def _front_spot(rng: random.Random, piece: dict[str, Any], size: list[float],
+                taken: list[tuple[float, float, float]]) -> tuple[float, float] | None:
+    """An ``at`` offset on ``piece``'s top (its frame) near the front edge, clear of the objects
+    already put there (each taken as its circumscribed square: the loader draws the yaw)."""
+    sx, sy = piece["size"][0], piece["size"][1]
+    r = math.hypot(size[0], size[1]) / 2
+    lat = sy / 2 - r - 0.03
+    if lat < 0 or sx / 2 - r - 0.03 < 0:
+        return None
+    for _ in range(30):
+        dx = max(sx / 2 - rng.uniform(*FRONT_DEPTH) - r, -(sx / 2 - r - 0.03))
+        dy = rng.uniform(-lat, lat)
+        if all(abs(dx - ox) > r + orr + 0.02 or abs(dy - oy) > r + orr + 0.02 for ox, oy, orr in taken):
+            taken.append((dx, dy, r))
+            return dx, dy
+    return None
+
+
 def _objects(home: _Home, rng: random.Random) -> tuple[list[dict], list[dict], list[dict]]:
     lib = _library()
     locs_by_cat: dict[str, list[dict]] = {}
@@ -497,6 +532,7 @@ def _objects(home: _Home, rng: random.Random) -> tuple[list[dict], list[dict], l
     kinds = {p["name"]: p for p in home.pieces}
     objects, placements = [], []
     load: dict[tuple[str, str], float] = {}
+    front_taken: dict[str, list[tuple[float, float, float]]] = {}
     for name, model in lib.items():
         cat = model["category"]
         if cat not in locs_by_cat or rng.random() < 0.2:
@@ -509,10 +545,17 @@ def _objects(home: _Home, rng: random.Random) -> tuple[list[dict], list[dict], l
             for surf in _surfaces(piece["kind"], model["size"][2]):
                 cap = (0.2 if surf == "basin" else 0.12) * w * d
                 if load.get((loc["name"], surf), 0.0) + area <= cap:
+                    at = None
+                    if surf == "top" and piece["kind"] in FRONT_KINDS:
+                        at = _front_spot(rng, piece, model["size"], front_taken.setdefault(loc["name"], []))
+                        if at is None:
+                            continue
                     load[(loc["name"], surf)] = load.get((loc["name"], surf), 0.0) + area
                     entry = {"object": name, "location": loc["name"]}
                     if surf != "top":
                         entry["surface"] = surf
+                    if at is not None:
+                        entry.update(at=[_r(at[0]), _r(at[1])], jitter=0.0)
                     placements.append(entry)
                     objects.append({"name": name, "category": cat})
                     break
