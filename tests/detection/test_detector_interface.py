@@ -62,8 +62,12 @@ def test_shipped_model_finds_the_objects_of_an_unseen_world_seed() -> None:
 
     det = load_detector("default")
     assert isinstance(det, Detector) and det.name == "default"
-    pairs = [(f.image, f.truth) for f in eval_frames("apartment", [907], frames_per_location=1)]
+    frames = list(eval_frames("apartment", [907], frames_per_location=1))
+    pairs = [(f.image, f.truth) for f in frames]
     assert len(pairs) >= 8
+    # the sink is looked into (from its approach pose the rim hides the basin's floor and the cutlery)
+    in_sink = {t.label for f in frames if f.location == "sink" for t in f.truth if not t.difficult}
+    assert {"spoon", "fork", "knife"} <= in_sink
     r = detection_metrics(pairs, load_detector("default", score_threshold=0.05))
     hits = sum(r["recall"][n] * r["truth"][n] for n in r["truth"])
     assert hits / r["objects"] >= 0.6, r["recall"]

@@ -7,10 +7,8 @@ import cv2
 import numpy as np
 import pytest
 
-pytest.importorskip("torch")
-
-from skills.perception.detectors.net import STRIDE  # noqa: E402
-from skills.perception.detectors.train import CROP, Sample, _crop, targets  # noqa: E402
+from skills.perception.detectors.grid import STRIDE
+from skills.perception.detectors.train import CROP, Sample, _crop, targets
 
 
 def test_targets_peak_at_centres_and_zero_the_background_weight_inside_ignored_boxes() -> None:

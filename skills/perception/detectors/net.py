@@ -20,8 +20,7 @@ from __future__ import annotations
 import torch
 from torch import nn
 
-STRIDE = 4
-INPUT_HW = (240, 320)
+from skills.perception.detectors.grid import INPUT_HW, STRIDE  # noqa: F401 (re-exported)
 
 
 def _cbr(cin: int, cout: int, stride: int = 1, k: int = 3) -> nn.Sequential:

@@ -26,7 +26,7 @@ import numpy as np
 import yaml
 
 from engine.errors import HomebotError
-from skills.perception.detectors.net import INPUT_HW, STRIDE
+from skills.perception.detectors.grid import INPUT_HW, STRIDE
 
 CROP = (160, 192)  # h, w of a crop of the half-size frame (a cereal box near the robot is 95 px tall there)
 SCALE = (0.8, 1.25)  # random zoom of half the crops (CenterNet's scale augmentation, narrowed: sizes are physical)
@@ -83,7 +83,7 @@ def targets(boxes: np.ndarray, n_classes: int, out_h: int, out_w: int, max_objec
     heat = np.zeros((n_classes, out_h, out_w), np.float32)
     weight = np.ones((out_h, out_w), np.float32)
     for x0, y0, x1, y1 in (ignore if ignore is not None else ()):
-        weight[max(0, int(y0 / STRIDE)):int(math.ceil(y1 / STRIDE)), max(0, int(x0 / STRIDE)):int(math.ceil(x1 / STRIDE))] = 0.0
+        weight[max(0, int(y0 / STRIDE)):math.ceil(y1 / STRIDE), max(0, int(x0 / STRIDE)):math.ceil(x1 / STRIDE)] = 0.0
     ind = np.zeros(max_objects, np.int64)
     size = np.zeros((max_objects, 2), np.float32)
     off = np.zeros((max_objects, 2), np.float32)
