@@ -130,7 +130,7 @@ def arm_clears_edge(body: Body, grip: Grip, base: Pose2D, surface: Surface | Non
             q = body.solve(T)
         if q is None:
             continue  # reachable_from decides reach
-        P = body.skeleton(q)
+        P = body.skeleton(q)[:-1]  # up to the wrist: the hand's own clearance is grip_clearance's
         u = np.linspace(0.0, 1.0, 8)[:, None]
         pts = np.concatenate([a + u * (b - a) for a, b in zip(P[:-1], P[1:])])
         xy = np.column_stack([base.x + c * pts[:, 0] - s_ * pts[:, 1], base.y + s_ * pts[:, 0] + c * pts[:, 1]])
