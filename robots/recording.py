@@ -3,7 +3,8 @@
 What the robot *believes*: ``/tf`` (map -> odom from the localiser's estimate, odom ->
 base_footprint from odometry, base_footprint -> every link from the joint encoders and the URDF),
 ``/map`` (the grid the robot localises in), ``/scan``, ``/camera/color`` and ``/camera/depth``
-(JPEG and 16-bit PNG, at the recorder's image rate), ``/perception/objects`` and
+(JPEG and 16-bit PNG, at the recorder's image rate) with ``/camera/calibration`` beside them,
+``/robot_description`` (the URDF, so Foxglove draws the robot on its ``/tf``), ``/perception/objects`` and
 ``/perception/people`` (labelled 3-D boxes from the typed perception outputs on the blackboard),
 ``/planned_path`` (the running navigate skill's path) and ``/speech``. The simulator's truth is
 not here: sim.recording adds it on its own channel. Registered as ``homebot.recorders`` entry ``robot``.
@@ -26,6 +27,86 @@ def collectors(backend: Any) -> list[Any]:
     """The robot's collector, or none for a backend without a robot (dry)."""
     robot = getattr(backend, "robot", None)
     return [] if robot is None else [RobotCollector(robot)]
+
+
+def image_camera(robot: Any) -> Any:
+    """The camera a recording shows: the head camera, else the robot's main camera, else None."""
+    return robot.head_camera if robot.has("head_camera") else (robot.camera if robot.has("camera") else None)
+
+
+def scaled_intrinsics(K: Any, scale: float) -> Any:
+    """The pinhole model of the same camera rendered at ``scale`` times its size (same field of view)."""
+    if scale >= 1.0:
+        return K
+    import dataclasses
+
+    w, h = max(1, round(K.width * scale)), max(1, round(K.height * scale))
+    sx, sy = w / K.width, h / K.height
+    return dataclasses.replace(K, fx=K.fx * sx, fy=K.fy * sy, cx=K.cx * sx, cy=K.cy * sy, width=w, height=h)
+
+
+def encode_rgbd(rgb: np.ndarray, depth: np.ndarray) -> tuple[bytes, bytes]:
+    """JPEG (quality 80) of the colour image and PNG of the depth in 16-bit millimetres, as ROS's
+    compressedDepth does (0 where there is no return)."""
+    import cv2
+
+    ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
+    mm = np.nan_to_num(depth * 1000.0, nan=0.0, posinf=0.0).clip(0, 65535).astype(np.uint16)
+    ok2, png = cv2.imencode(".png", mm, [cv2.IMWRITE_PNG_COMPRESSION, 1])
+    return (jpg.tobytes() if ok else b""), (png.tobytes() if ok2 else b"")
+
+
+def calibration(rec: Any, t: float, frame_id: str, K: Any) -> Any:
+    """The camera's pinhole model as foxglove.CameraCalibration (ROS's CameraInfo): Foxglove's
+    Image panel projects 3-D markers with it and the 3-D panel draws the camera's frustum."""
+    from foxglove.messages import CameraCalibration
+
+    k = [float(K.fx), 0.0, float(K.cx), 0.0, float(K.fy), float(K.cy), 0.0, 0.0, 1.0]
+    return CameraCalibration(timestamp=rec.timestamp(t), frame_id=frame_id, width=int(K.width), height=int(K.height),
+                             distortion_model="plumb_bob", D=[0.0] * 5, K=k,
+                             R=[1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0],
+                             P=[k[0], 0.0, k[2], 0.0, 0.0, k[4], k[5], 0.0, 0.0, 0.0, 1.0, 0.0])
+
+
+def log_images(rec: Any, t: float, frame_id: str, K: Any, jpeg: bytes, png: bytes) -> None:
+    """One capture at simulated time ``t``: ``/camera/color`` (JPEG), ``/camera/depth`` (PNG, mm)
+    and ``/camera/calibration`` beside them, all stamped ``t``."""
+    from foxglove.messages import CompressedImage
+
+    if jpeg:
+        rec.log("/camera/color", "CompressedImage",
+                CompressedImage(timestamp=rec.timestamp(t), frame_id=frame_id, data=jpeg, format="jpeg"), t)
+        rec.last_jpeg = jpeg  # the web view's camera panel shows the latest frame
+    if png:
+        rec.log("/camera/depth", "CompressedImage",
+                CompressedImage(timestamp=rec.timestamp(t), frame_id=frame_id, data=png, format="png"), t)
+    rec.log("/camera/calibration", "CameraCalibration", calibration(rec, t, frame_id, K), t)
+
+
+def log_scan(rec: Any, t: float, frame_id: str, angle_min: float, angle_max: float, ranges: np.ndarray) -> None:
+    """A laser scan on ``/scan`` at simulated time ``t`` (0 where a beam had no return)."""
+    from foxglove.messages import LaserScan, Pose, Vector3
+
+    r = np.where(np.isfinite(ranges), ranges, 0.0).astype(float).tolist()
+    rec.log("/scan", "LaserScan", LaserScan(
+        timestamp=rec.timestamp(t), frame_id=frame_id,
+        pose=Pose(position=Vector3(x=0.0, y=0.0, z=0.0), orientation=_q(0, 0, 0, 1)),
+        start_angle=float(angle_min), end_angle=float(angle_max), ranges=r), t)
+
+
+DESCRIPTION_SCHEMA = {"type": "object", "title": "std_msgs/String", "properties": {"data": {"type": "string"}}}
+"""``/robot_description`` as ROS latches it: a std_msgs/String whose ``data`` is the URDF text."""
+
+
+def log_robot_description(rec: Any, description: Any) -> None:
+    """The robot's URDF on ``/robot_description`` (once, at the first tick): Foxglove's 3-D panel
+    loads a URDF from such a topic (custom layer "URDF", source "Topic") and poses its links from
+    ``/tf``. The generated URDFs are primitives only, so nothing else has to be shipped."""
+    try:
+        text = description.urdf().read_text()
+    except (AttributeError, OSError):
+        return
+    rec.log_json("/robot_description", DESCRIPTION_SCHEMA, {"data": text})
 
 
 def _q(x: float, y: float, z: float, w: float) -> Any:
@@ -93,15 +174,27 @@ class RobotCollector:
         self.joints = [j for j in self.desc.data.joints if j.name not in planar]
         self.origins = {j.name: self.desc.joint_origin(j.name) for j in self.joints}
         self._static: dict[str, Any] | None = None
+        self._described = False
+        self.images = self.scans = True
+        """False when another collector records the camera / the lidar (the sim's render worker)."""
+
+    def yield_channels(self, groups: set[str]) -> None:
+        """Another collector provides these channel groups (``images``, ``scan``): leave them to it."""
+        self.images = self.images and "images" not in groups
+        self.scans = self.scans and "scan" not in groups
 
     # -- per tick -------------------------------------------------------------------------
     def collect(self, rec: Any, t: float, info: Any) -> None:
+        if not self._described:
+            self._described = True
+            log_robot_description(rec, self.desc)
         if t + 1e-9 >= self._next_tf:
             self._next_tf = t + 1.0 / TF_HZ
             self._tf(rec)
-            self._scan(rec)
+            if self.scans:
+                self._scan(rec)
             self._path(rec)
-        if rec.image_hz > 0 and t + 1e-9 >= self._next_image:
+        if self.images and rec.image_hz > 0 and t + 1e-9 >= self._next_image:
             self._next_image = t + 1.0 / rec.image_hz
             self._images(rec)
         if t + 1e-9 >= self._next_map:
@@ -156,37 +249,25 @@ class RobotCollector:
     def _scan(self, rec: Any) -> None:
         if not self.robot.has("lidar"):
             return
-        from foxglove.messages import LaserScan, Pose, Vector3
-
         with _Restored(self.robot.lidar):
             s = self.robot.lidar.scan()
-        ranges = np.where(np.isfinite(s.ranges), s.ranges, 0.0).astype(float).tolist()  # 0: no return
-        rec.log("/scan", "LaserScan", LaserScan(
-            timestamp=rec.timestamp(), frame_id=s.frame_id or self.robot.lidar.frame_id,
-            pose=Pose(position=Vector3(x=0.0, y=0.0, z=0.0), orientation=_q(0, 0, 0, 1)),
-            start_angle=float(s.angle_min), end_angle=float(s.angle_max), ranges=ranges))
+        log_scan(rec, rec.t, s.frame_id or self.robot.lidar.frame_id, s.angle_min, s.angle_max, s.ranges)
 
     def _images(self, rec: Any) -> None:
-        r = self.robot
-        cam = r.head_camera if r.has("head_camera") else (r.camera if r.has("camera") else None)
+        cam = image_camera(self.robot)
         if cam is None:
             return
-        import cv2
-        from foxglove.messages import CompressedImage
-
         with _Restored(cam):
             img = cam.capture()
-        frame = img.frame_id or cam.frame_id
-        ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(img.rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
-        if ok:
-            rec.log("/camera/color", "CompressedImage",
-                    CompressedImage(timestamp=rec.timestamp(), frame_id=frame, data=jpg.tobytes(), format="jpeg"))
-        mm = np.nan_to_num(img.depth * 1000.0, nan=0.0, posinf=0.0).clip(0, 65535).astype(np.uint16)
-        ok, png = cv2.imencode(".png", mm, [cv2.IMWRITE_PNG_COMPRESSION, 1])
-        if ok:  # 16-bit millimetres, as ROS's compressedDepth does
-            rec.log("/camera/depth", "CompressedImage",
-                    CompressedImage(timestamp=rec.timestamp(), frame_id=frame, data=png.tobytes(), format="png"))
-        rec.last_image = img.rgb  # the web view's camera panel reads the latest frame
+        K = scaled_intrinsics(cam.intrinsics, getattr(rec, "image_scale", 1.0))
+        rgb, depth = img.rgb, img.depth
+        if (K.width, K.height) != (rgb.shape[1], rgb.shape[0]):
+            import cv2
+
+            rgb = cv2.resize(rgb, (K.width, K.height), interpolation=cv2.INTER_AREA)
+            depth = cv2.resize(depth, (K.width, K.height), interpolation=cv2.INTER_NEAREST)
+        jpeg, png = encode_rgbd(rgb, depth)
+        log_images(rec, rec.t, img.frame_id or cam.frame_id, K, jpeg, png)
 
     def _map(self, rec: Any) -> None:
         grid = getattr(getattr(self.robot, "localiser", None), "grid", None)

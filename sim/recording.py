@@ -1,6 +1,12 @@
-"""The simulator's truth on its own channel of a recording: ``/truth/tf`` (map ->
-``truth/base_footprint``, from ``backend.oracle``), beside the robot's estimate on ``/tf``.
-Only sim code collects it (the robot never sees the truth). ``homebot.recorders`` entry ``sim_truth``."""
+"""What only the simulator adds to a recording (``homebot.recorders`` entry ``sim_truth``).
+
+* The truth on its own channel: ``/truth/tf`` (map -> ``truth/base_footprint``, from
+  ``backend.oracle``), beside the robot's estimate on ``/tf``; the robot never sees it.
+* The sensor channels (``/camera/color``, ``/camera/depth``, ``/camera/calibration``, ``/scan``)
+  made off the simulation's thread by :class:`sim.render_worker.RenderWorker` from state
+  snapshots, so recording them costs the run next to nothing; the robot collector leaves its
+  in-process captures to it. If the worker cannot run, they are captured in process as before.
+"""
 
 from __future__ import annotations
 
@@ -13,7 +19,82 @@ from robots.recording import TF_HZ
 def collectors(backend: Any) -> list[Any]:
     from sim.backend import SimBackend
 
-    return [TruthCollector(backend)] if isinstance(backend, SimBackend) else []
+    return [TruthCollector(backend), SensorCollector(backend)] if isinstance(backend, SimBackend) else []
+
+
+class SensorCollector:
+    """The camera's frames at the recorder's image rate and the lidar's scans at ``TF_HZ``, made
+    by a worker process (started when the recorder is attached; the robot collector leaves these
+    channels to it). If the worker fails, they are captured in process from then on."""
+
+    def __init__(self, backend: Any) -> None:
+        from robots.recording import image_camera
+
+        self.backend = backend
+        robot = backend.robot
+        self.camera = image_camera(robot)
+        self.provides = frozenset({"images", "scan"}) if self.camera is not None else frozenset()
+        self.lidar = robot.lidar if robot.has("lidar") else None
+        self.worker: Any = None
+        self._next_image = 0.0
+        self._next_scan = 0.0
+        self._fallback: Any = None
+
+    def start(self, rec: Any) -> None:
+        """Start the worker now, so it builds its world while the run starts."""
+        if self.worker is None and self.camera is not None:
+            from sim.render_worker import RenderWorker
+
+            self.worker = RenderWorker(self.backend, self.camera, getattr(rec, "image_scale", 1.0), self.lidar)
+
+    def collect(self, rec: Any, t: float, info: Any) -> None:
+        if self.camera is None:
+            return
+        if self.worker is None:
+            self.start(rec)
+        image = rec.image_hz > 0 and t + 1e-9 >= self._next_image
+        scan = self.lidar is not None and t + 1e-9 >= self._next_scan
+        if image:
+            self._next_image = t + 1.0 / rec.image_hz
+        if scan:
+            self._next_scan = t + 1.0 / TF_HZ
+        if image or scan:
+            if self.worker.error is None:
+                self.worker.request(t, image=image, scan=scan)
+            else:
+                self._in_process(rec, image, scan)
+        self._log(rec, self.worker.ready())
+
+    def _in_process(self, rec: Any, image: bool, scan: bool) -> None:
+        """The worker failed: capture on this thread (slow, but the recording stays whole)."""
+        from robots.recording import RobotCollector
+
+        if self._fallback is None:
+            rec.log_line("recording", f"camera images and scans captured in process: {self.worker.error}")
+            self._fallback = RobotCollector(self.backend.robot)
+        if image:
+            self._fallback._images(rec)
+        if scan:
+            self._fallback._scan(rec)
+
+    def _log(self, rec: Any, frames: list[Any]) -> None:
+        from robots.recording import log_images, log_scan
+
+        for f in frames:
+            if f.image is not None:
+                frame_id, jpeg, png = f.image
+                log_images(rec, f.t, frame_id, self.worker.intrinsics, jpeg, png)
+            if f.scan is not None:
+                frame_id, ranges = f.scan
+                m = self.lidar.raw._mount if hasattr(self.lidar, "raw") else self.lidar._mount
+                lo = float(m.angle_min)
+                log_scan(rec, f.t, frame_id, lo, lo + float(m.angle_increment) * (len(ranges) - 1), ranges)
+
+    def close(self, rec: Any) -> None:
+        if self.worker is not None:
+            self._log(rec, self.worker.close())
+            if self.worker.error is not None and self._fallback is None:
+                rec.log_line("recording", f"camera images and scans incomplete: {self.worker.error}")
 
 
 class TruthCollector:

@@ -30,7 +30,8 @@ from sim.noise import DepthNoise, LidarNoise, RgbNoise, WrenchNoise, WrenchNoise
 from sim.parts.body import Body, pose_matrix
 from sim.quiet import c_output_silenced
 
-__all__ = ["SimCamera", "SimForceTorque", "SimLidar", "linear_depth", "load_renderer", "pose_matrix", "render"]
+__all__ = ["SimCamera", "SimForceTorque", "SimLidar", "linear_depth", "load_renderer", "pose_matrix", "ray_ranges",
+           "render"]
 
 log = logging.getLogger("homebot.sim")
 _LOGGED = False
@@ -142,6 +143,19 @@ class SimCamera:
         return RGBDImage(rgb, depth, self._K, T, self._robot.clock(), self._mount.link, segmentation=seg)
 
 
+def ray_ranges(pc, T: np.ndarray, dirs: np.ndarray, range_min: float, reach: float) -> np.ndarray:  # type: ignore[no-untyped-def]
+    """Exact ranges of the beams ``dirs`` (in the laser frame) cast from pose ``T``: one
+    ``rayTestBatch``; ``inf`` where nothing is hit within ``reach`` (also used by the recording's
+    render worker on its copy of the world, sim/render_worker.py)."""
+    R, p = T[:3, :3], T[:3, 3]
+    d = dirs @ R.T
+    hits = pc.rayTestBatch((p + d * range_min).tolist(), (p + d * reach).tolist())
+    frac = np.array([h[2] for h in hits])
+    ids = np.array([h[0] for h in hits])
+    r = range_min + frac * (reach - range_min)
+    return np.where((ids >= 0) & (frac < 1.0), r, np.inf)
+
+
 class SimLidar:
     """The planar laser: one batched ray cast per scan from the mount's pose."""
 
@@ -161,15 +175,7 @@ class SimLidar:
 
     def scan(self) -> LaserScan:
         T = self._robot.frame_pose(self._mount.link)
-        R, p = T[:3, :3], T[:3, 3]
-        d = self._dirs @ R.T
-        starts = p + d * self._mount.range_min
-        ends = p + d * self._reach
-        hits = self._robot.pc.rayTestBatch(starts.tolist(), ends.tolist())
-        frac = np.array([h[2] for h in hits])
-        ids = np.array([h[0] for h in hits])
-        r = self._mount.range_min + frac * (self._reach - self._mount.range_min)
-        r = np.where((ids >= 0) & (frac < 1.0), r, np.inf)
+        r = ray_ranges(self._robot.pc, T, self._dirs, self._mount.range_min, self._reach)
         if self._noise is not None:
             r = self._noise.apply(r, self._rng, self._mount.range_min)
         return LaserScan(r.astype(np.float32), float(self._mount.angle_min), float(self._mount.angle_increment),

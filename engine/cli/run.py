@@ -89,6 +89,18 @@ def add_recording_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--port", type=int, default=8765, metavar="P", help="port of --live (default 8765)")
     parser.add_argument("--image-hz", type=_rate, default=5.0, metavar="HZ",
                         help="rate of camera images in --mcap/--live (default 5; 0: none)")
+    parser.add_argument("--image-scale", type=_image_scale, default=0.5, metavar="S",
+                        help="size of recorded camera images relative to the camera's (default 0.5: "
+                             "320x240 for the HSR's 640x480, same field of view, calibration to match; 1: full size)")
+
+
+def _image_scale(text: str) -> float:
+    from engine.cli.args import positive_float
+
+    v = positive_float(text)
+    if v > 1.0:
+        raise argparse.ArgumentTypeError(f"{text!r} is larger than 1 (the camera's own size)")
+    return v
 
 
 def start_recording(args: argparse.Namespace, runner: Any, backend: Any) -> Any:
@@ -97,7 +109,8 @@ def start_recording(args: argparse.Namespace, runner: Any, backend: Any) -> Any:
         return None
     from engine.recording import Recorder, attach
 
-    rec = Recorder(args.mcap, args.port if args.live else None, image_hz=args.image_hz)
+    rec = Recorder(args.mcap, args.port if args.live else None, image_hz=args.image_hz,
+                   image_scale=getattr(args, "image_scale", 0.5))
     if args.live:
         print(f"live: Foxglove WebSocket on ws://127.0.0.1:{rec.port} (open it in Foxglove: Open connection)",
               file=sys.stderr, flush=True)

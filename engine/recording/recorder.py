@@ -14,6 +14,9 @@ LIVE_HOST = "127.0.0.1"
 DEFAULT_PORT = 8765
 """Foxglove's default WebSocket port."""
 DEFAULT_IMAGE_HZ = 5.0
+DEFAULT_IMAGE_SCALE = 0.5
+"""Recorded images at half the camera's size (same field of view): a quarter of the pixels to
+render on a CPU-only machine; ``--image-scale 1`` records them full size."""
 
 # JSON schemas of the engine's own channels (foxglove shows them in its Raw Messages panel)
 ACTIVE_SCHEMA = {"type": "object", "title": "homebot.ActiveStates", "properties": {
@@ -53,14 +56,17 @@ class Recorder:
         live_port: serve the channels over Foxglove's WebSocket protocol on 127.0.0.1:PORT
             (0: any free port, read :attr:`port`), or None for no server.
         image_hz: rate of colour and depth images (the costly channels).
+        image_scale: their size relative to the camera's (0 < scale <= 1; calibration to match).
     """
 
     def __init__(self, mcap: str | Path | None = None, live_port: int | None = None,
-                 image_hz: float = DEFAULT_IMAGE_HZ, name: str = "homebot") -> None:
+                 image_hz: float = DEFAULT_IMAGE_HZ, name: str = "homebot",
+                 image_scale: float = DEFAULT_IMAGE_SCALE) -> None:
         fg = _foxglove()
         self.fg = fg
         self.ctx = fg.Context()
         self.image_hz = float(image_hz)
+        self.image_scale = float(image_scale)
         self.channels: dict[str, Any] = {}
         self.counts: Counter[str] = Counter()
         self.first: dict[str, int] = {}
@@ -203,6 +209,14 @@ def robot_collectors(backend: Any) -> list[Collector]:
     found: list[Collector] = []
     for ep in sorted(entry_points(group="homebot.recorders"), key=lambda e: e.name):
         found.extend(ep.load()(backend))
+    # a collector that ``provides`` a channel group (the sim's off-thread camera: "images")
+    # takes it over from the others (``yield_channels``)
+    for c in found:
+        groups = set(getattr(c, "provides", ()))
+        if groups:
+            for other in found:
+                if other is not c and hasattr(other, "yield_channels"):
+                    other.yield_channels(groups)
     return found
 
 
@@ -211,7 +225,12 @@ def attach(runner: Any, rec: Recorder, backend: Any = None) -> Recorder:
     already set), the blackboard's writes (chained with the tracer's) and the backend's collectors."""
     rec.root = runner.root
     rec.clock = runner.clock
-    rec.collectors.extend(robot_collectors(backend if backend is not None else runner.backend))
+    found = robot_collectors(backend if backend is not None else runner.backend)
+    rec.collectors.extend(found)
+    for c in found:  # e.g. a render worker builds its world while the run starts
+        start = getattr(c, "start", None)
+        if start is not None:
+            start(rec)
     runner.add_hook(rec.tick)
     previous_log = runner.log
 
@@ -233,10 +252,11 @@ def attach(runner: Any, rec: Recorder, backend: Any = None) -> Recorder:
     return rec
 
 
-def record_run(runner: Any, mcap: str | Path, backend: Any = None, image_hz: float = DEFAULT_IMAGE_HZ) -> Any:
+def record_run(runner: Any, mcap: str | Path, backend: Any = None, image_hz: float = DEFAULT_IMAGE_HZ,
+               image_scale: float = DEFAULT_IMAGE_SCALE) -> Any:
     """Run ``runner`` to its end while recording to ``mcap``; returns the run's result. The call
-    ``homebot eval --record-failures DIR`` can make per episode (keep the file if it failed)."""
-    rec = attach(runner, Recorder(mcap, image_hz=image_hz), backend)
+    ``homebot eval --record-failures DIR`` makes per episode (it keeps the file if it failed)."""
+    rec = attach(runner, Recorder(mcap, image_hz=image_hz, image_scale=image_scale), backend)
     try:
         return runner.run()
     finally:

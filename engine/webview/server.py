@@ -148,7 +148,7 @@ class App:
             "path": getattr(rec, "last_path", None),
             "map": None if grid is None else {"origin": list(grid.origin), "resolution": grid.resolution,
                                               "width": int(grid.data.shape[1]), "height": int(grid.data.shape[0])},
-            "camera": getattr(rec, "last_image", None) is not None,
+            "camera": getattr(rec, "last_jpeg", None) is not None,
             "output": self.out.take(), "errors": self.err.take(),
         }
 
@@ -192,13 +192,8 @@ class App:
         return out
 
     def camera_jpeg(self) -> bytes | None:
-        img = getattr(self.session.rec, "last_image", None)
-        if img is None:
-            return None
-        import cv2
-
-        ok, jpg = cv2.imencode(".jpg", cv2.cvtColor(img, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 80])
-        return jpg.tobytes() if ok else None
+        """The recording's latest /camera/color frame (already JPEG, as the recorder logged it)."""
+        return getattr(self.session.rec, "last_jpeg", None)
 
     def map_png(self) -> bytes | None:
         grid = getattr(self.session.rec, "map_grid", None)
