@@ -215,7 +215,8 @@ def grip_and_base(body: Body, obj: ObjectPose, surface: Surface | None, motion: 
     """The motion's key poses and a collision-free base pose for them: the first of
     :func:`variants` with a base pose whose footprint the lidar sees free (``obstacles="scan"``:
     this instant's scan), square to the edge if it can, else turned by :data:`SKEWS`; of those,
-    one whose straight drive from here is free too, if any (``base_to`` drives straight)."""
+    one whose straight drive from here is free too, if any (``base_to`` drives straight). When no
+    pose is free by the scan, the pose planned without it (the drive then tells)."""
     if isinstance(obstacles, str):
         obstacles = scan_obstacles(body.robot) if obstacles == "scan" else None
     yaw0 = approach_yaw(body, obj, surface)
@@ -237,6 +238,8 @@ def grip_and_base(body: Body, obj: ObjectPose, surface: Surface | None, motion: 
             break
     if fallback is not None:
         return fallback
+    if obstacles is not None:  # nothing the lidar sees free: as before it looked (the drive may tell)
+        return grip_and_base(body, obj, surface, motion, obstacles=None)
     return first, None
 
 
