@@ -144,7 +144,9 @@ def judge(run: dict[str, Any], legs: int) -> dict[str, Any]:
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="homebot bench tour", description=__doc__.split("\n")[0],
-                                 epilog="example: homebot bench tour --seeds 0-4 --robot msr1")
+                                 epilog="examples:\n  homebot bench tour --seeds 0-4 --robot msr1\n"
+                                        "  homebot bench tour --world generated:123 --seeds 0 --legs 6 --oracle-map",
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", default="0-4", help="seed range, e.g. 0-4 or 1,5,9")
     ap.add_argument("--robot", choices=["hsr", "msr1"], default="hsr")
     ap.add_argument("--legs", type=int, default=20, help="stop after this many legs (default all 20)")
