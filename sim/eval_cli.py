@@ -28,7 +28,8 @@ examples:
   homebot eval gpsr --world apartment --episodes 3       # three commands drawn for the world per episode
   homebot eval bring_me --episodes 2 --seed 1            # a competition mission, scored per item
   homebot eval --commands cmds.txt --world generated:7   # a generated home (homebot world generate)
-  homebot eval --commands cmds.txt --cluster auto        # on Ray: this machine's cluster, else a local one"""
+  homebot eval --commands cmds.txt --cluster auto        # on Ray: this machine's cluster, else a local one
+  homebot eval --commands cmds.txt --record-failures failed/   # failed/episode_SEED.mcap per failed episode"""
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -49,7 +50,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="run the episodes as Ray tasks: auto (this machine's cluster, else a local instance) or a "
                              "cluster address such as ray://head:10001 (pip install -e '.[cluster]')")
     parser.add_argument("--out", default="results.jsonl", metavar="FILE", help="JSON Lines results (default results.jsonl)")
-    parser.add_argument("--record-failures", metavar="DIR", help="write each failed episode's trace to DIR")
+    parser.add_argument("--record-failures", metavar="DIR",
+                        help="keep each failed episode's trace (DIR/episode_SEED.jsonl) and recording (DIR/episode_SEED.mcap: "
+                             "transforms, map, scans, camera, detections, path, states; open it in Foxglove, or `homebot trace` it)")
     parser.add_argument("--time-limit", type=float, default=600.0, metavar="S",
                         help="simulated seconds an episode may take (default 600)")
 
@@ -155,7 +158,13 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
             trace_file.parent.mkdir(parents=True, exist_ok=True)
         tracer = Tracer(trace_file) if trace_file is not None else None
         runner = Runner(queue, backend=backend, tracer=tracer, blackboard=bb, max_time=job["time_limit"], hooks=[snap])
-        result = runner.run()
+        mcap = trace_file.with_suffix(".mcap") if trace_file is not None else None
+        if mcap is not None:  # every episode is recorded; a success's file is deleted below
+            from engine.recording import record_run
+
+            result = record_run(runner, mcap, backend)
+        else:
+            result = runner.run()
         snap(None)
         outcomes = [r.outcome for r in queue.records]
         checks = judge(truth, tasks, snapshots, outcomes)
@@ -169,6 +178,8 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
             tracer.close()
             if ok:  # only failures are kept
                 trace_file.unlink(missing_ok=True)  # type: ignore[union-attr]
+                if mcap is not None:
+                    mcap.unlink(missing_ok=True)
         return out
     finally:
         backend.close()
@@ -259,6 +270,10 @@ def run(args: argparse.Namespace) -> int:
     if args.workers < 1 or (args.episodes is not None and args.episodes < 0):
         raise HomebotError("--workers takes a number >= 1 and --episodes >= 0", hint="e.g. --workers 2 --episodes 10")
     jobs = _jobs(args)
+    if args.record_failures:  # the recordings need the foxglove SDK: say so before any episode runs
+        from engine.recording.recorder import _foxglove
+
+        _foxglove()
     console = Console(stderr=True)
     done: list[dict] = []
     with open(args.out, "a", encoding="utf-8") as out, Progress(console=console) as progress:
