@@ -165,6 +165,50 @@ def door_episode(kind: str, robot: str, seed: int) -> dict:
         b.close()
 
 
+def drawer_episode(kind: str, robot: str, seed: int) -> dict:
+    """A cabinet drawer in the lab (seeded: which drawer, the start 0.5-1.2 m before the cabinet,
+    +-0.4 m sideways, +-30 deg): open_drawer; success: that drawer out more than 20 cm (truth).
+    The MSR-1's arm does not reach the bottom drawer's handle (0.2 m): it draws drawers 2-3."""
+    from sim.backend import SimBackend
+
+    rng = np.random.default_rng([seed, 12])
+    k = int(rng.integers(1 if robot == "hsr" else 2, 4))
+    start = (float(rng.uniform(5.3, 5.9)), float(rng.uniform(0.7, 1.3)), float(rng.uniform(-30, 30)))
+    b = SimBackend(robot, world="lab", seed=seed, echo=None, people=False, start=start)
+    try:
+        out, t, logs, _ = run_skill(b, "open_drawer", {"drawer": k}, {})
+        opening = b.oracle.drawer_opening(f"drawer cabinet/drawer_{k}")
+        ok = opening > 0.2
+        res = {"outcome": out, "success": bool(ok), "time": t, "drawer": k, "opening": round(opening, 3),
+               "reason": "" if ok else (logs[-1] if logs else "")}
+        if VERBOSE:
+            res["log"] = logs
+        return res
+    finally:
+        b.close()
+
+
+def fridge_episode(kind: str, robot: str, seed: int) -> dict:
+    """The lab's refrigerator from a seeded start (0.5-1.1 m before it, +-0.4 m sideways, +-30 deg):
+    open_fridge; success: its door open more than 60 degrees (truth)."""
+    from sim.backend import SimBackend
+
+    rng = np.random.default_rng([seed, 13])
+    start = (float(rng.uniform(5.0, 5.6)), float(rng.uniform(2.6, 3.3)), float(rng.uniform(-30, 30)))
+    b = SimBackend(robot, world="lab", seed=seed, echo=None, people=False, start=start)
+    try:
+        out, t, logs, _ = run_skill(b, "open_fridge", {}, {})
+        deg = math.degrees(b.oracle.fridge_angle("refrigerator"))
+        ok = deg > 60.0
+        res = {"outcome": out, "success": bool(ok), "time": t, "door_deg": round(deg, 1),
+               "reason": "" if ok else (logs[-1] if logs else "")}
+        if VERBOSE:
+            res["log"] = logs
+        return res
+    finally:
+        b.close()
+
+
 def place_episode(kind: str, robot: str, seed: int) -> dict:
     """Pick the object (whatever motion the rules choose), then place it on the second table."""
     from sim.backend import SimBackend
@@ -228,7 +272,8 @@ def home_pick_episode(motion: str, robot: str, seed: int) -> dict:
         b.close()
 
 
-EPISODES = {**{m: pick_episode for m in PICKS}, "place": place_episode, "door": door_episode, "home_pick": home_pick_episode}
+EPISODES = {**{m: pick_episode for m in PICKS}, "place": place_episode, "door": door_episode, "drawer": drawer_episode,
+            "fridge": fridge_episode, "home_pick": home_pick_episode}
 
 
 def main(argv: list[str] | None = None) -> int:

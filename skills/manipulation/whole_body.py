@@ -43,7 +43,7 @@ from skills.manipulation.grasp import stage, stow
 from skills.manipulation.motions import Grip
 from skills.manipulation.sensing import aim
 from skills.manipulation.skills import ManipulationSkill, _P, to_base_dir
-from skills.perception.models import Surface
+from skills.perception.models import Person, Surface
 
 
 MIN_OPEN = 0.25
@@ -534,4 +534,69 @@ class CloseFridge(ManipulationSkill):
         left = await look_at_leaf(self, body, frame, frame.hinge, 0.0)
         if left is not None and left > math.radians(6.0):
             return self.fail("door_stuck", f"the {frame.name}'s door is still {math.degrees(left):.0f} deg open")
+        return SUCCEEDED
+
+
+R_PALM_UP = np.column_stack([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
+"""Palm facing up, fingers pointing up and closing across the robot's y axis: a hand held out
+to be given something."""
+
+
+class TakeParams(_P):
+    timeout: float = Field(20.0, gt=0.0, description="seconds to wait for the person to put something in the hand")
+    load: float = Field(0.5, gt=0.0, description="wrist force change (N) that means something arrived in the hand")
+    what: str = Field("", description="the object's name, written to `held` once it is in the hand")
+
+
+class TakeFromPerson(ManipulationSkill):
+    """Give Me a Hand: face the ``person`` at arm's length, hold the open hand out palm up at
+    chest height, and close it when the wrist feels something arrive (its weight); confirm by the
+    finger gap. ``nothing_given`` leaves the hand open and withdraws it."""
+
+    name = "take_from_person"
+    Params = TakeParams
+    outcomes = (SUCCEEDED, "nothing_given", "grasp_failed", "not_reachable", FAILED)
+    inputs = {"person": Person}
+    outputs = {"held": str}
+    requires = ("base", "arm", "gripper", "wrist_ft")
+
+    async def run(self) -> str:
+        from skills.manipulation.body import heading_to
+
+        body = self.body()
+        person: Person = self.read("person")
+        b = body.base_pose()
+        yaw = heading_to(b, person.position)
+        dist = math.hypot(person.position[0] - b.x, person.position[1] - b.y)
+        step = max(dist - 0.9, 0.0)  # about 0.9 m from the person, facing them
+        if await body.base_to(Pose2D(b.x + step * math.cos(yaw), b.y + step * math.sin(yaw), yaw)) != "done":
+            return self.fail("not_reachable", "the base did not reach the person")
+        await body.open_hand()
+        off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+        T = None
+        for x in (0.45, 0.4, 0.35, 0.3):
+            cand = body.palm_for_tip(R_PALM_UP, [x, off, body.p.chest_height])
+            if body.solve(cand) is not None:
+                T = cand
+                break
+        if T is None or await body.to_pose(T) not in ("done", "stalled"):
+            return self.fail("not_reachable", "the hand cannot reach out palm up at chest height")
+        await self.sleep(0.5)
+        body.zero_ft()
+        self.ctx.log("take_from_person: holding the hand open, waiting for the object")
+        arrived = await self.until(lambda: force_n(body) > self.params.load, timeout=self.params.timeout)
+        if not arrived:
+            await stow(self, body)
+            return self.fail("nothing_given", f"nothing arrived in the hand within {self.params.timeout:.0f} s")
+        await self.sleep(0.3)  # let the person's hand leave it
+        await body.close_hand()
+        await self.sleep(0.3)
+        if body.gap() < body.p.min_gap:
+            await body.open_hand()
+            await stow(self, body)
+            return self.fail("grasp_failed", f"the fingers closed on nothing (gap {body.gap() * 1000:.0f} mm)")
+        # bring it in toward the body, still palm up
+        await body.shift((-0.1, 0.0, 0.0), speed=0.1)
+        self.write("held", self.params.what)
+        self.ctx.log(f"take_from_person: holding it (gap {body.gap() * 1000:.0f} mm)")
         return SUCCEEDED

@@ -96,7 +96,10 @@ def inject(b: SimBackend, fault: str, **kw: Any) -> None:
     * ``door_locked`` (``door=``): the leaf's latch never releases, whatever the lever does;
     * ``drawer_stuck`` (``drawer=``): the drawer's slide holds against 500 N;
     * ``object_moved`` (``name=``, ``by=(dx, dy)``): the object is shifted on its support;
-    * ``grasp_slips`` (``name=``, ``mass=``): the object gets heavier than the hand can hold.
+    * ``grasp_slips`` (``name=``, ``mass=``): the object gets heavier than the hand can hold;
+    * ``person_gives`` (``name=``): the person puts the object into the robot's open palm-up hand;
+    * ``person_takes`` (``name=``, ``pull=(dx, dy, dz)``): the person's hand grips the held object
+      where it is (a fixed constraint, at most ``force`` N) and pulls it by ``pull``.
     """
     import pybullet as pb
 
@@ -116,5 +119,20 @@ def inject(b: SimBackend, fault: str, **kw: Any) -> None:
         b.pc.changeDynamics(bid, -1, mass=b.pc.getDynamicsInfo(bid, -1)[0] + float(kw.get("kg", 0.6)))
     elif fault == "grasp_slips":
         b.pc.changeDynamics(b.world.objects[kw["name"]], -1, mass=float(kw.get("mass", 5.0)))
+    elif fault == "person_gives":  # the person puts the object into the robot's open hand (palm up)
+        T = b.robot.frame_pose(b.robot.description.ee_link)
+        p = T[:3, 3] + float(kw.get("depth", 0.03)) * T[:3, 2]
+        bid = b.world.objects[kw["name"]]
+        b.pc.resetBasePositionAndOrientation(bid, p.tolist(), pb.getQuaternionFromEuler([0, 0, 0]))
+        b.pc.resetBaseVelocity(bid, [0, 0, 0], [0, 0, 0])
+    elif fault == "person_takes":  # the person's hand closes on the held object and pulls it away
+        bid = b.world.objects[kw["name"]]
+        p, q = b.pc.getBasePositionAndOrientation(bid)
+        dx, dy, dz = kw.get("pull", (0.0, 0.0, 0.0))
+        # the person's hand: a massless body without shape, gripping the object where it is
+        hand = b.pc.createMultiBody(baseMass=0.0, baseCollisionShapeIndex=-1, basePosition=[p[0] + dx, p[1] + dy, p[2] + dz])
+        cid = b.pc.createConstraint(hand, -1, bid, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], [0, 0, 0], childFrameOrientation=q)
+        b.pc.changeConstraint(cid, maxForce=float(kw.get("force", 40.0)))
+        return cid  # type: ignore[return-value]
     else:
         raise ValueError(f"unknown fault {fault!r}")
