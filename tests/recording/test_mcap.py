@@ -54,7 +54,8 @@ def test_sim_run_channels_counts_and_poses(tmp_path: Path) -> None:
     topics = {c["topic"]: c for c in s["channels"]}
     expected = {"/tf": "foxglove.FrameTransforms", "/truth/tf": "foxglove.FrameTransforms",
                 "/scan": "foxglove.LaserScan", "/map": "foxglove.Grid", "/camera/color": "foxglove.CompressedImage",
-                "/camera/depth": "foxglove.CompressedImage", "/mission/active": "homebot.ActiveStates"}
+                "/camera/depth": "foxglove.CompressedImage", "/camera/calibration": "foxglove.CameraCalibration",
+                "/robot_description": "std_msgs/String", "/mission/active": "homebot.ActiveStates"}
     for topic, schema in expected.items():
         assert topics[topic]["schema"] == schema, topic
     # rates: transforms and scans at 10 Hz of simulated time (every other 0.05 s tick), images at 5 Hz
@@ -85,6 +86,27 @@ def test_sim_run_channels_counts_and_poses(tmp_path: Path) -> None:
     assert checked >= ticks  # both channels, every recorded tick matched a trace row
     image = next(m for _t, _s, m in messages(out, {"/camera/color"}))
     assert image.format == "jpeg" and image.data[:2] == b"\xff\xd8"
+    # the camera's calibration beside every image, for the size recorded (half the camera's by default)
+    import cv2
+    import numpy as np
+
+    assert topics["/camera/calibration"]["count"] == topics["/camera/color"]["count"]
+    cal = next(m for _t, _s, m in messages(out, {"/camera/calibration"}))
+    h, w = cv2.imdecode(np.frombuffer(image.data, np.uint8), cv2.IMREAD_COLOR).shape[:2]
+    assert (cal.width, cal.height) == (w, h) == (320, 240) and cal.frame_id == image.frame_id
+    assert math.isclose(cal.K[2], w / 2, rel_tol=0.02) and cal.K[0] == cal.P[0] > 0
+    # the robot model: the URDF on /robot_description, whose links are the frames /tf poses
+    import xml.etree.ElementTree as ET
+
+    assert topics["/robot_description"]["count"] == 1
+    urdf = ET.fromstring(next(m for _t, _s, m in messages(out, {"/robot_description"}))["data"])
+    links = {link.get("name") for link in urdf.iter("link")}
+    frames = {t.child_frame_id for _t, _s, m in messages(out, {"/tf"}) for t in m.transforms}
+    assert urdf.tag == "robot" and frames - {"odom"} <= links and len(frames & links) > 20
+    # recording changes nothing: the same run without it leaves the byte-identical trace
+    plain = tmp_path / "plain.jsonl"
+    main(["run", str(ROOT / "missions/smoke.yaml"), "--trace", str(plain), "--max-time", "2"])
+    assert plain.read_bytes() == tr.read_bytes()
 
 
 def test_detections_become_labelled_boxes(tmp_path: Path) -> None:
