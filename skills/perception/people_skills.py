@@ -211,14 +211,17 @@ class CountPeople(DetectPeople):
 
 
 class FindPersonParams(_PeopleParams):
-    views: int = Field(5, ge=1, le=12, description="headings to look from (straight ahead first)")
-    step_deg: float = Field(40.0, gt=0.0, le=90.0, description="degrees between headings")
+    views: int = Field(8, ge=1, le=12, description="headings to look from (straight ahead first, then left and right, "
+                                                   "outwards; 8 x 45 degrees look all around)")
+    step_deg: float = Field(45.0, gt=0.0, le=180.0, description="degrees between headings")
 
 
 class FindPerson(Skill):
-    """Look for a person matching every given attribute: straight ahead, then pan (head) or turn
-    (base) left and right through ``views`` headings; stops at the first match. For ``height``
-    (tallest, smallest) every heading is looked at and the extreme one chosen."""
+    """Look for a person matching every given attribute: straight ahead, then left and right
+    through ``views`` headings, all around by default (someone behind the robot is found too);
+    stops at the first match. A heading the head can pan to is looked at with the head; one
+    beyond the head's joint limits (or on a robot without a head) by turning the base. For
+    ``height`` (tallest, smallest) every heading is looked at and the extreme one chosen."""
 
     name = "find_person"
     Params = FindPersonParams
@@ -228,7 +231,13 @@ class FindPerson(Skill):
 
     def initialise(self) -> None:
         p = self.params
-        self._headings = [0.0] + [s * k * math.radians(p.step_deg) for k in range(1, p.views) for s in (1, -1)][: p.views - 1]
+        steps = [s * k * math.radians(p.step_deg) for k in range(1, p.views) for s in (1, -1)]
+        # one heading per direction: +180 and -180 are the same look
+        headings = [0.0]
+        for h in steps:
+            if all(abs(math.remainder(h - g, 2 * math.pi)) > 1e-6 for g in headings) and abs(h) <= math.pi + 1e-9:
+                headings.append(h)
+        self._headings = headings[: p.views]
         self._i = 0
         self._seen: list[Person] = []
         self._detector = PeopleDetector()
@@ -240,12 +249,30 @@ class FindPerson(Skill):
         self._pan0 = float(robot.head.pan) if self._use_head else 0.0
         self._point(0.0)
 
+    def _pan_for(self, heading: float) -> float | None:
+        """The head pan that looks along ``heading`` (from the start) with the base where it
+        started, within the pan joint's limits (either way round), or None."""
+        robot = self.ctx.robot
+        lo, hi = -math.pi, math.pi
+        head = getattr(robot.description, "head", None) if hasattr(robot, "description") else None
+        if head is not None:
+            lo, hi = robot.description.joint_limits.get(head.pan_joint, (lo, hi))
+        for pan in (self._pan0 + heading, self._pan0 + heading - 2 * math.pi, self._pan0 + heading + 2 * math.pi):
+            if lo + 0.02 <= pan <= hi - 0.02:
+                return pan
+        return None
+
     def _point(self, heading: float) -> None:
         robot = self.ctx.robot
-        if self._use_head:
-            self._handle = robot.head.move_to(self._pan0 + heading, float(robot.head.tilt))
+        turned = math.remainder(robot.base.pose.yaw - self._yaw0, 2 * math.pi) if robot.has("base") else 0.0
+        pan = self._pan_for(heading - turned) if self._use_head else None
+        if pan is not None:
+            self._handle = robot.head.move_to(pan, float(robot.head.tilt))
         elif robot.has("base"):
-            self._handle = robot.base.go_rel(0.0, 0.0, heading - (robot.base.pose.yaw - self._yaw0))
+            # beyond the head's reach (or no head): the base turns, the head looks straight ahead
+            if self._use_head:
+                robot.head.move_to(self._pan0, float(robot.head.tilt))
+            self._handle = robot.base.go_rel(0.0, 0.0, math.remainder(heading - turned, 2 * math.pi))
         self._t = self.ctx.clock.now()
 
     def update(self) -> str:
