@@ -114,6 +114,14 @@ class Pick(ManipulationSkill):
         surf: Surface | None = self.read("surface")
         label = obj.label
         reasons: list[str] = []
+        # perception's pose (detect_objects) is the hint: its cloud's extent is no height to choose a
+        # motion by (a mug read 2.7 cm tall went to high_vertical, not_reachable), so measure close
+        # up from here first (sensing.measure_object around it) and choose on that
+        if self.params.motion == "auto":
+            await stow(self, body)
+            first = await look_and_measure(self, body, obj.position, label)
+            if first is not None:
+                obj, surf = first[0], first[1] if first[1] is not None else surf
         for attempt in range(self.params.attempts):
             motion = self.params.motion if self.params.motion != "auto" else select_motion(obj, body.p, self.params.access)
             if motion == "suction" and not robot.has("suction"):
