@@ -138,9 +138,10 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
                 parts = path.split("/")
                 if len(parts) > 1:
                     last_active[parts[1]] = path
-            n = len(queue.records)
+            records = queue.records
+            n = len(records)
             for k, (at, who, pose) in enumerate(st.moves):  # a person met before walks on (the referee moves them)
-                if at <= n and k not in moved:
+                if at <= n and k not in moved and all(r.succeeded for r in records[:at]):  # not when the rest is skipped
                     moved.add(k)
                     move_person(backend, who, pose)
             while seen[0] < n:

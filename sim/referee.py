@@ -235,7 +235,7 @@ def _person_spot(d: dict, where: str, rng: random.Random) -> tuple[float, float,
     r = rooms[room]
     # in front of the robot standing at the approach pose first (in view of its camera: a referee
     # puts the person by the place, where the robot arriving there sees them), then around it
-    for radius in (1.2, 1.5, 1.0, 1.8, 0.8, 0.5, 0.0):
+    for radius in (1.8, 1.5, 2.1, 1.2, 1.0, 0.8, 0.5, 0.0):  # a whole body in the camera's view first
         for rel in (30, -30, 50, -50, 70, -70, 90, -90, 120, -120, 150, -150, 180, 0):
             a = face + math.radians(rel)
             x, y = centre[0] + radius * math.cos(a), centre[1] + radius * math.sin(a)

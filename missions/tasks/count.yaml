@@ -1,7 +1,8 @@
 # yaml-language-server: $schema=../homebot.schema.json
 # Task machine of `count`: "how many people are waving in the kitchen", "how many drinks are on
 # the desk". The robot is at the place (the language drives there first); people are counted by
-# looking around, objects from what perception sees and remembers on the placement. `count`.
+# looking around, objects from what perception sees and remembers on the placement, after the
+# head looked it over (one frame from the approach pose missed the cleaner on the hallway cabinet). `count`.
 version: 1
 name: count
 description: Count objects or people where the robot is; hand back count.
@@ -36,11 +37,15 @@ states:
   name_object:
     skill: name_of
     params: {value: $object}
-    transitions: {succeeded: count_objects, failed: name_category}
+    transitions: {succeeded: look_over, failed: name_category}
   name_category:
     skill: name_of
     params: {value: $category}
-    transitions: {succeeded: count_objects, failed: report}
+    transitions: {succeeded: look_over, failed: report}
+  look_over:                         # the head looks over the placement (several views) into memory first
+    skill: find_object
+    params: {what: $name, location: $where, navigate: false, max_views: 5}
+    transitions: {else: count_objects}
   count_objects:
     skill: count_objects
     params: {what: $name, location: $where}

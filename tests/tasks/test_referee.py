@@ -31,7 +31,7 @@ def test_the_named_person_stands_by_the_named_place() -> None:
     robin = st.people["Robin"]
     assert robin["room"] == "office" and robin["posture"] == "standing" and robin["path"] == []
     desk = next(f for f in st.data["furniture"] if f["name"] == "desk")
-    assert 0.3 < ((robin["pose"][0] - desk["approach"][0]) ** 2 + (robin["pose"][1] - desk["approach"][1]) ** 2) ** 0.5 < 1.7
+    assert 0.3 < ((robin["pose"][0] - desk["approach"][0]) ** 2 + (robin["pose"][1] - desk["approach"][1]) ** 2) ** 0.5 < 2.2
     assert len({p["name"] for p in st.data["people"]}) == len(st.data["people"])  # names stay unique
 
 
