@@ -282,6 +282,17 @@ class PeopleDetector:
         grow(list(seeds))
         mask = np.isin(labels, list(keep)) | blob
         mask &= f.valid
+        if lying and int(mask.sum()) < 3 * int(blob.sum()):
+            # nothing but the head: a shirt the colour of the sheet is one part with the bed. The
+            # part touching the head is taken where it lies inside the (thin) lying envelope, and
+            # what touches that is grown from as before (the trousers, the legs)
+            near = {b for a in (seeds | keep) for b in nbrs.get(a, ())} | seeds
+            partial = [b for b in near if b not in keep and total[b] >= 8 and within[b] >= 0.25 * total[b]]
+            if partial:
+                mask |= np.isin(labels, partial) & inside
+                keep.update(partial)
+                grow(list(partial))
+                mask |= np.isin(labels, [k for k in keep if k not in partial]) & f.valid
         filled = 0
         if holes is not None and holes[0] > 1:
             mask, filled = self._dark_parts(f, labels, good, keep, seeds, grow, mask, holes, envelope, share)
