@@ -11,6 +11,7 @@ the base front keeps clear of the table edge. ``None`` when no distance works: `
 
 from __future__ import annotations
 
+import itertools
 import math
 from dataclasses import replace
 
@@ -21,7 +22,6 @@ from robots.hal import Pose2D
 from skills.manipulation.body import R_DOWN, Body, heading_to, rz, to_base
 from skills.manipulation.motions import Grip, grip_for
 from skills.perception.models import ObjectPose, Surface
-
 
 MAX_SKEW = 0.6
 """How far (rad) the base may turn away from square to the table edge to line up with a long thin
@@ -132,7 +132,7 @@ def arm_clears_edge(body: Body, grip: Grip, base: Pose2D, surface: Surface | Non
             continue  # reachable_from decides reach
         P = body.skeleton(q)[:-1]  # up to the wrist: the hand's own clearance is grip_clearance's
         u = np.linspace(0.0, 1.0, 8)[:, None]
-        pts = np.concatenate([a + u * (b - a) for a, b in zip(P[:-1], P[1:])])
+        pts = np.concatenate([a + u * (b - a) for a, b in itertools.pairwise(P)])
         xy = np.column_stack([base.x + c * pts[:, 0] - s_ * pts[:, 1], base.y + s_ * pts[:, 0] + c * pts[:, 1]])
         over = (xy - e) @ n > -LINK_RADIUS
         if np.any(over & (pts[:, 2] < top + LINK_RADIUS)):

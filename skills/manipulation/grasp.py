@@ -108,7 +108,7 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
         goal = grip.tip - np.array([0.0, 0.0, 0.02])  # as reachable_from checks it
         if suction:
             await body.wait(robot.suction.command(True), 2.0)
-        touch = lambda: float(np.linalg.norm(body.force())) > CONTACT_N  # noqa: E731
+        touch = lambda: float(np.linalg.norm(body.force())) > CONTACT_N
         # quickly to 2 cm above where the finger ends should meet the support, then slowly: the
         # guard stops the hand within a tick, and at 5 cm/s the arm was already pressing 80 N
         near = grip.tip + np.array([0.0, 0.0, p.finger_end + 0.02])

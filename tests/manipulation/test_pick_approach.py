@@ -11,7 +11,13 @@ import pytest
 
 from robots import load_robot
 from robots.hal import Pose2D
-from skills.manipulation.approach import FOOTPRINT_MARGIN, footprint_clear, grip_and_base, path_clear, reachable_from
+from skills.manipulation.approach import (
+    FOOTPRINT_MARGIN,
+    footprint_clear,
+    grip_and_base,
+    path_clear,
+    reachable_from,
+)
 from skills.manipulation.body import Body
 from skills.perception.models import ObjectPose, Surface
 
@@ -37,7 +43,7 @@ def _ring(c, r: float = 0.2, n: int = 24) -> np.ndarray:  # type: ignore[no-unty
 @pytest.mark.parametrize("robot", ["hsr", "msr1"])
 def test_an_obstacle_on_the_square_approach_pose_turns_the_approach(robot: str) -> None:
     body = _body(robot)
-    grip, free = grip_and_base(body, CAN, EDGE, "high_horizontal", obstacles=None)
+    _, free = grip_and_base(body, CAN, EDGE, "high_horizontal", obstacles=None)
     assert free is not None and abs(free.yaw - math.pi) < 1e-9  # square to the edge when nothing is there
     chair = _ring((free.x + 0.02, free.y + 0.12, 0.0), 0.02)  # a chair leg beside where the base would stand
     grip2, goal = grip_and_base(body, CAN, EDGE, "high_horizontal", obstacles=chair)

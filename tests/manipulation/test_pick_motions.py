@@ -16,8 +16,8 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
 sys.path.insert(0, str(HERE.parents[1] / "benchmarks"))
 
-from _manipulation_scenes import scene  # noqa: E402
-from manip_helpers import SimBackend, perceive, run_skill  # noqa: E402
+from _manipulation_scenes import scene
+from manip_helpers import SimBackend, perceive, run_skill
 
 
 def _near_hand(b: SimBackend, name: str) -> float:
