@@ -24,7 +24,7 @@ from pydantic import Field
 from engine.skill import FAILED, SUCCEEDED
 from robots.hal import Pose2D, normalize_angle
 from skills.manipulation.approach import plan_approach
-from skills.manipulation.body import R_HORIZONTAL, Body, rz, to_base, to_map
+from skills.manipulation.body import R_HORIZONTAL, Body, rz, to_base
 from skills.manipulation.drawers import (
     BACK_OFF,
     HANDLE_GAP,
@@ -42,9 +42,8 @@ from skills.manipulation.drawers import (
 from skills.manipulation.grasp import stage, stow
 from skills.manipulation.motions import Grip
 from skills.manipulation.sensing import aim
-from skills.manipulation.skills import ManipulationSkill, _P, to_base_dir
+from skills.manipulation.skills import _P, ManipulationSkill, to_base_dir
 from skills.perception.models import Person, Surface
-
 
 MIN_OPEN = 0.25
 """How far out (m) a drawer the hand let go of must be, seen again, to count as open (a cabinet
@@ -103,7 +102,7 @@ async def leave(sk, body: Body, d: float = 0.15) -> None:  # type: ignore[no-unt
 class DrawerParams(_P):
     location: str = Field("drawer cabinet", description="the cabinet's location in the world (the robot stands at its approach pose)")
     drawer: int = Field(1, ge=1, le=6, description="which drawer, counted from the bottom")
-    attempts: int = Field(2, ge=1, le=4, description="grasps of the handle, each after looking again")
+    attempts: int = Field(3, ge=1, le=4, description="grasps of the handle, each after looking again (a drawer part open is pulled on)")
 
 
 class OpenDrawer(ManipulationSkill):
@@ -184,7 +183,7 @@ class OpenDrawer(ManipulationSkill):
             await self.sleep(0.3)
             body.zero_ft()
             feel = StopFeel(body)
-            r, travel = await creep(body, (-1.0, 0.0), 0.06, 0.5, guard=lambda: feel() or not holding_something(body), settle=2)
+            r, travel = await creep(body, (-1.0, 0.0), 0.06, 0.5, guard=lambda f=feel: f() or not holding_something(body), settle=2)
             still = holding_something(body)
             self.ctx.log(f"open_drawer: pull ended ({r}) after {travel * 100:.0f} cm, load {feel.baseline or 0:.0f} N, "
                          f"{'holding' if still else 'hand closed'}")
@@ -412,7 +411,11 @@ class OpenFridge(ManipulationSkill):
     requires = ("base", "arm", "gripper", "wrist_ft", "camera")
 
     async def run(self) -> str:
-        from skills.manipulation.fridge import about_hinge, find_fridge_handle, fridge_frame
+        from skills.manipulation.fridge import (
+            about_hinge,
+            find_fridge_handle,
+            fridge_frame,
+        )
 
         if self.ctx.world_path is None:
             return self.fail(FAILED, "no world file: the refrigerator is unknown")
@@ -462,6 +465,61 @@ class OpenFridge(ManipulationSkill):
         return SUCCEEDED
 
 
+async def push_leaf_shut(sk, body: Body, frame, axis: np.ndarray, ang: float, via: list[Pose2D] | None = None) -> str:  # type: ignore[no-untyped-def]
+    """Shut a hinged leaf open by ``ang`` toward the robot's side: stand a little ahead of it on
+    that side (through ``via``), the closed hand out at 1 m, feel for the leaf gently, then turn
+    the whole robot about the hinge ``axis`` back past closed with the hand on the leaf (the
+    refrigerator's seal or a door's latch takes it from there); shut when the camera sees no
+    leaf off the front. ``frame`` is a :class:`skills.manipulation.fridge.FridgeFrame`."""
+    from skills.manipulation.fridge import DOOR_T, about_hinge
+
+    sign = frame.opening_sign()
+    yaw = math.atan2(-frame.normal[1], -frame.normal[0])
+    R = rz(yaw) @ R_HORIZONTAL
+    tip0 = np.array([*(frame.hinge + (DOOR_T + 0.005) * frame.normal + 0.40 * frame.along), 1.0])
+    fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
+    grip = Grip("push", R, tip0, -0.1 * fwd, np.zeros(3))
+    p0 = plan_approach(body, grip, yaw, Surface(height=1.0, centre=tip0.tolist(), edge_point=tip0.tolist()))
+    if p0 is None:
+        return sk.fail("not_reachable", "no base pose reaches the leaf's face")
+    ahead = ang + math.radians(4.0)  # a little ahead of the leaf: the hand starts off its face
+    start = about_hinge(axis, p0, sign * ahead)
+    for w in via or []:
+        if await body.base_to(w, timeout=30.0) != "done":
+            return sk.fail("not_reachable", "the base could not get round the open leaf")
+    if await body.base_to(start) != "done":
+        bp = body.base_pose()
+        facing = normalize_angle(bp.yaw - (yaw + sign * ang))
+        if abs(facing) > math.radians(35.0):
+            return sk.fail("not_reachable", "the base did not reach the open leaf's side")
+        sk.ctx.log(f"{sk.name}: pushing from here (the start pose ahead of the leaf is not free)")
+    await body.close_hand()
+    off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+    if await body.to_pose(body.palm_for_tip(R_HORIZONTAL, [0.35, off, 1.0])) not in ("done", "stalled"):
+        await stow(sk, body)
+        return sk.fail("not_reachable", "the hand cannot reach out at 1 m")
+    await sk.sleep(0.3)
+    body.zero_ft()
+    # a free-swinging leaf gives at a light touch: feel for it gently
+    r, _ = await creep(body, (1.0, 0.0), 0.03, 0.35, guard=lambda: force_n(body) > 1.2)
+    if r != "guard":
+        sk.ctx.log(f"{sk.name}: the hand felt no leaf in reach; turning back about the hinge from here")
+    body.freeze()
+    b_touch = body.base_pose()
+    n = max(2, int(math.degrees(ang) / 2))
+    total = ang + math.radians(2.0)
+    poses = [about_hinge(axis, b_touch, -sign * total * k / n) for k in range(n + 1)]
+    body.zero_ft()
+    r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
+    sk.ctx.log(f"{sk.name}: the sweep back about the hinge ended ({r})")
+    await arm_back(body, 0.06)
+    await leave(sk, body, 0.25)
+    left = await look_at_leaf(sk, body, frame, frame.hinge, 0.0)
+    if left is not None and left > math.radians(6.0):
+        return sk.fail("door_stuck", f"the leaf is still {math.degrees(left):.0f} deg open")
+    return SUCCEEDED
+
+
 class CloseFridgeParams(_P):
     location: str = Field("refrigerator", description="the refrigerator's location in the world (its annotation gives the hinge side)")
 
@@ -478,7 +536,7 @@ class CloseFridge(ManipulationSkill):
     requires = ("base", "arm", "gripper", "wrist_ft", "camera")
 
     async def run(self) -> str:
-        from skills.manipulation.fridge import DOOR_T, about_hinge, fridge_frame
+        from skills.manipulation.fridge import fridge_frame
 
         if self.ctx.world_path is None:
             return self.fail(FAILED, "no world file: the refrigerator is unknown")
@@ -487,54 +545,12 @@ class CloseFridge(ManipulationSkill):
         except KeyError as exc:
             return self.fail(FAILED, str(exc.args[0]))
         body = self.body()
-        robot = self.ctx.robot
         await stow(self, body)
         ang = await look_at_leaf(self, body, frame, frame.hinge, None)
         if ang is None:
             return self.fail("not_found", f"no open door of the {frame.name} in view")
         self.ctx.log(f"close_fridge: the door is {math.degrees(ang):.0f} deg open")
-        sign = frame.opening_sign()
-        yaw = math.atan2(-frame.normal[1], -frame.normal[0])
-        R = rz(yaw) @ R_HORIZONTAL
-        tip0 = np.array([*(frame.hinge + (DOOR_T + 0.005) * frame.normal + 0.40 * frame.along), 1.0])
-        fwd = np.array([math.cos(yaw), math.sin(yaw), 0.0])
-        grip = Grip("push", R, tip0, -0.1 * fwd, np.zeros(3))
-        p0 = plan_approach(body, grip, yaw, Surface(height=1.0, centre=tip0.tolist(), edge_point=tip0.tolist()))
-        if p0 is None:
-            return self.fail("not_reachable", "no base pose reaches the door's face")
-        ahead = ang + math.radians(4.0)  # a little ahead of the leaf: the hand starts off its face
-        start = about_hinge(frame.hinge, p0, sign * ahead)
-        if await body.base_to(start) != "done":
-            bp = body.base_pose()
-            facing = normalize_angle(bp.yaw - (yaw + sign * ang))
-            if abs(facing) > math.radians(35.0):
-                return self.fail("not_reachable", "the base did not reach the open door's outer side")
-            self.ctx.log("close_fridge: pushing from here (the outer side's start pose is not free)")
-        await body.close_hand()
-        off = float(getattr(body.kin, "arm_plane_offset", 0.0))
-        if await body.to_pose(body.palm_for_tip(R_HORIZONTAL, [0.35, off, 1.0])) not in ("done", "stalled"):
-            await stow(self, body)
-            return self.fail("not_reachable", "the hand cannot reach out at the handle's height")
-        await self.sleep(0.3)
-        body.zero_ft()
-        # a free-swinging leaf gives at a light touch: feel for it gently
-        r, _ = await creep(body, (1.0, 0.0), 0.03, 0.35, guard=lambda: force_n(body) > 1.2)
-        if r != "guard":
-            self.ctx.log("close_fridge: the hand felt no door in reach; turning back about the hinge from here")
-        body.freeze()
-        b_touch = body.base_pose()
-        n = max(2, int(math.degrees(ang) / 2))
-        total = ang + math.radians(2.0)
-        poses = [about_hinge(frame.hinge, b_touch, -sign * total * k / n) for k in range(n + 1)]
-        body.zero_ft()
-        r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
-        self.ctx.log(f"close_fridge: the sweep back about the hinge ended ({r})")
-        await arm_back(body, 0.06)
-        await leave(self, body, 0.25)
-        left = await look_at_leaf(self, body, frame, frame.hinge, 0.0)
-        if left is not None and left > math.radians(6.0):
-            return self.fail("door_stuck", f"the {frame.name}'s door is still {math.degrees(left):.0f} deg open")
-        return SUCCEEDED
+        return await push_leaf_shut(self, body, frame, frame.hinge, ang)
 
 
 R_PALM_UP = np.column_stack([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
@@ -600,3 +616,67 @@ class TakeFromPerson(ManipulationSkill):
         self.write("held", self.params.what)
         self.ctx.log(f"take_from_person: holding it (gap {body.gap() * 1000:.0f} mm)")
         return SUCCEEDED
+
+
+class CloseDoorParams(_P):
+    door: str = Field(description="the doorway's name in the world file, e.g. 'bedroom door'")
+
+
+class CloseDoor(ManipulationSkill):
+    """Shut a hinged door from the room it opens into (where ``open_door`` leaves the robot):
+    measure the leaf's angle in depth, get round its free edge to its room side, and push it
+    shut by turning the whole robot about the hinge with the closed hand on the leaf; the latch
+    catches when it is closed. Shut when the camera sees no leaf off the doorway's plane."""
+
+    name = "close_door"
+    Params = CloseDoorParams
+    outcomes = (SUCCEEDED, "door_stuck", "not_found", "not_reachable", FAILED)
+    requires = ("base", "arm", "gripper", "wrist_ft", "camera")
+
+    async def run(self) -> str:
+        from skills.manipulation.doors import door_frame
+        from skills.manipulation.fridge import DOOR_T, FridgeFrame
+
+        if self.ctx.world_path is None:
+            return self.fail(FAILED, "no world file: the doorway is unknown")
+        try:
+            d = door_frame(self.ctx.world_path, self.params.door)
+        except KeyError as exc:
+            return self.fail(FAILED, str(exc.args[0]))
+        body = self.body()
+        await stow(self, body)
+        # the leaf's room-side face runs through the hinge axis (the sim and most doors): a frame
+        # whose nominal axis sits one thickness behind it, so the leaf geometry reads the same
+        frame = FridgeFrame(d.name, d.centre - DOOR_T * d.normal, d.normal, d.hinge - DOOR_T * d.normal, d.width, 2.0)
+        sign = frame.opening_sign()
+        # turn to face where the leaf should be (it may be behind a robot that drove through)
+        from skills.manipulation.body import heading_to
+
+        b = body.base_pose()
+        a60 = math.atan2(d.along[1], d.along[0]) + sign * math.radians(60.0)
+        m60 = d.hinge + 0.45 * np.array([math.cos(a60), math.sin(a60)])
+        await body.base_to(Pose2D(b.x, b.y, heading_to(b, m60)), timeout=10.0)
+        b = body.base_pose()
+        ang = None
+        for guess in (math.radians(80.0), math.radians(45.0)):
+            a0 = math.atan2(d.along[1], d.along[0]) + sign * guess
+            mid = d.hinge + 0.45 * np.array([math.cos(a0), math.sin(a0)])
+            await aim(self, np.array([mid[0], mid[1], 0.9]), body)
+            await self.sleep(0.2)
+            from skills.manipulation.fridge import leaf_angle
+
+            ang = leaf_angle(self.ctx.robot.camera.capture(), frame)
+            if ang is not None:
+                break
+        if ang is None:
+            return self.fail("not_found", f"no open leaf of {d.name} in view")
+        self.ctx.log(f"close_door: {d.name} is {math.degrees(ang):.0f} deg open")
+        # round the free edge: a point beyond it on the leaf's line, then the start
+        a = math.atan2(d.along[1], d.along[0]) + sign * ang
+        u = np.array([math.cos(a), math.sin(a)])
+        clear = float(body.desc.footprint_radius) + 0.25
+        beyond = d.hinge + (d.width + clear) * u
+        side = np.array([-u[1], u[0]]) * sign  # the leaf's room-side face normal
+        w1 = beyond + 0.1 * side
+        via = [Pose2D(float(w1[0]), float(w1[1]), b.yaw)]
+        return await push_leaf_shut(self, body, frame, d.hinge, ang, via=via)

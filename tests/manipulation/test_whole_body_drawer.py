@@ -47,7 +47,7 @@ def test_a_stuck_drawer_is_drawer_stuck_never_done(annex) -> None:  # type: igno
     b = annex("hsr")
     key = "drawer cabinet/drawer_2"
     inject(b, "drawer_stuck", drawer=key)
-    out, r, logs = run_skill(b, "open_drawer", {"drawer": 2, "attempts": 1}, {})
+    out, _, logs = run_skill(b, "open_drawer", {"drawer": 2, "attempts": 1}, {})
     assert out == "drawer_stuck", logs
     assert "did not move" in logs[-1] or "held" in logs[-1]
     assert b.oracle.drawer_opening(key) < 0.01
