@@ -115,10 +115,11 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
     from sim.backend import SimBackend
     from sim.referee import Truth, judge, move_person
 
-    doors = [] if any(t.kind in ("open_door", "close_door") for t in tasks) else [
-        d["name"] for d in st.data["floorplan"].get("doorways", []) if d.get("door") and d.get("name")]
-    # the GPSR arena's doors stand open (from the start, so the first scan sees them) unless the
-    # command is about one
+    to_open = {str(t.args.get("door") or f"{t.args.get('to')} door") for t in tasks if t.kind == "open_door"}
+    doors = [d["name"] for d in st.data["floorplan"].get("doorways", []) if d.get("door") and d.get("name")
+             and d["name"] not in to_open and not (to_open and "None door" in to_open)]
+    # the GPSR arena's doors stand open (from the start, so the first scan sees them) except the one
+    # the command says to open (a door to close stands open)
     from robots.localisation.maps import world_map_path
 
     # the robot's map is the unstaged world's (what the team mapped at set-up; staging moves things only)

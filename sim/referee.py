@@ -235,7 +235,7 @@ def _person_spot(d: dict, where: str, rng: random.Random) -> tuple[float, float,
     r = rooms[room]
     # in front of the robot standing at the approach pose first (in view of its camera: a referee
     # puts the person by the place, where the robot arriving there sees them), then around it
-    for radius in (1.8, 1.5, 2.1, 1.2, 1.0, 0.8, 0.5, 0.0):  # a whole body in the camera's view first
+    for radius in (1.2, 1.5, 1.0, 1.8, 0.8, 2.1, 0.5, 0.0):  # 1.8 m behind the robot at the entrance was not seen (seed 7)
         for rel in (30, -30, 50, -50, 70, -70, 90, -90, 120, -120, 150, -150, 180, 0):
             a = face + math.radians(rel)
             x, y = centre[0] + radius * math.cos(a), centre[1] + radius * math.sin(a)
@@ -419,7 +419,15 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
             except Exception:  # noqa: BLE001 - not a hinged door of the world
                 ok, obs = False, "no such door"
             checks.append({"what": f"{door} open", "expected": "> 45 deg", "observed": obs, "ok": ok})
-        elif kind in ("close_door", "pour", "describe", "remember", "for_each"):
+        elif kind == "close_door":
+            door = args.get("door") or f"{args.get('to')} door"
+            try:
+                angle = abs(math.degrees(truth.b.oracle.door_angles(door)[0]))
+                ok, obs = angle < 5.0, f"{angle:.0f} deg"
+            except Exception:  # noqa: BLE001 - not a hinged door of the world
+                ok, obs = False, "no such door"
+            checks.append({"what": f"{door} closed", "expected": "< 5 deg", "observed": obs, "ok": ok})
+        elif kind in ("pour", "describe", "remember", "for_each"):
             ok = i < len(outcome_by_task) and outcome_by_task[i] == "succeeded"
             checks.append({"what": f"{kind} done", "expected": "succeeded", "observed": outcome_by_task[i] if i < len(outcome_by_task) else "not run", "ok": ok})
     return checks

@@ -84,3 +84,11 @@ def test_receptionist_gives_up_when_a_guest_never_answers() -> None:
                                                                 "ask": "no_answer@1"})
     assert run.outcome == "failed"
     assert "say: I could not welcome every guest." in run.logs()
+
+
+def test_close_door_drives_into_the_room_and_tries_a_stuck_door_once_more() -> None:
+    run = run_mission(TASKS / "close_door.yaml", stubs={"navigate": "succeeded@5", "close_door": "door_stuck@8,succeeded@8"},
+                      inputs={"to": "bedroom"})
+    assert run.outcome == "succeeded" and run.entered("close_door/into_room") and run.entered("close_door/close_again")
+    run = run_mission(TASKS / "close_door.yaml", stubs={"close_door": "not_found@2"}, inputs={"door": "bedroom door"})
+    assert run.outcome == "failed" and "say: I cannot close the bedroom door. Could someone please close it for me?" in run.logs()
