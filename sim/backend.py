@@ -26,8 +26,9 @@ from pybullet_utils.bullet_client import BulletClient
 from engine.errors import HomebotError, SourceErrors
 from robots.hal import Pose2D, RGBDImage
 from robots.localisation.maps import world_map_path
+from sim.render_worker import build_copy
 from sim.robot import SimRobot
-from sim.sensors import load_renderer, pose_matrix, render
+from sim.sensors import load_renderer, pose_matrix, release_copies, render, set_copy
 from sim.world import PHYSICS_HZ, SimWorld, quiet_stdout
 from sim.worlds import DEFAULT_WORLD
 from sim.worlds.loader import World, load_world
@@ -152,6 +153,9 @@ class SimBackend:
                                   self.seed, lambda: movable, out, echo,
                                   ideal_sensors=bool(ideal_sensors or self.spec.geometry.ideal_sensors))
         self.world.names[self.robot.body] = f"robot {description.name}"
+        # a camera rendered from another thread draws in that thread's copy of the world (sim/sensors.py)
+        set_copy(self.pc, lambda: build_copy(self.spec, bool(self.world.people), str(description.urdf()),
+                                             self.renderer_name == "egl")[0])
         self._open_doors(open_doors)
         self.map_path = Path(map) if map is not None else world_map_path(self.world_path)
         self.robot.use_map(self._localisation_map(), self._initial_pose(initial_pose, (sx, sy, syaw)))
@@ -305,6 +309,7 @@ class SimBackend:
         if self.record_dir is not None:
             self._write_videos()
         self.world.close()
+        release_copies(self.pc)
         with contextlib.suppress(Exception), quiet_stdout():
             self.pc.disconnect()
 

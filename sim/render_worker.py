@@ -52,6 +52,33 @@ def snapshot(pc: Any) -> list[tuple[Any, Any, list[float]]]:
     return out
 
 
+def pose_copy(pc: Any, bodies: list[tuple[Any, Any, list[float]]]) -> None:
+    """Put a copy of the world into the state of a :func:`snapshot` (body ids match)."""
+    for bid, (pos, orn, q) in enumerate(bodies):
+        pc.resetBasePositionAndOrientation(bid, pos, orn)
+        for j, v in enumerate(q):
+            pc.resetJointState(bid, j, v)
+
+
+def build_copy(world: Any, people: bool, urdf: str, egl: bool) -> tuple[Any, int]:
+    """A new PyBullet DIRECT client holding a copy of a sim backend's world, built in the calling
+    thread (its GL context works there): the renderer first, then the world, then the robot, as
+    :class:`sim.backend.SimBackend` builds them, so body ids match. Returns (client, renderer)."""
+    import pybullet as pb
+    from pybullet_utils.bullet_client import BulletClient
+
+    from sim.sensors import load_renderer
+    from sim.world import SimWorld, quiet_stdout
+
+    with quiet_stdout():
+        pc = BulletClient(connection_mode=pb.DIRECT)
+        renderer, _ = load_renderer(pc, prefer_egl=egl)
+        built = SimWorld.build(world, pc, with_people=people)
+        built.close()  # its URDF files are loaded: the temporary folder can go
+        pc.loadURDF(urdf, (0, 0, 0), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_MERGE_FIXED_LINKS)
+    return pc, renderer
+
+
 def _serve(requests: Any, results: Any) -> None:
     """The worker process: answers every request; a failure is reported, never a traceback."""
     try:
@@ -64,20 +91,12 @@ def _serve(requests: Any, results: Any) -> None:
 
 
 def _loop(setup: dict[str, Any], requests: Any, results: Any) -> None:
-    """Build the world once, then per request: pose it, render, add the noise, encode, answer."""
-    import pybullet as pb
-    from pybullet_utils.bullet_client import BulletClient
-
+    """Build the world once, then per request: pose it, render or cast, add the noise, encode, answer."""
     from robots.recording import encode_rgbd
-    from sim.sensors import load_renderer, ray_ranges, render
-    from sim.world import SimWorld, quiet_stdout
+    from sim.sensors import ray_ranges, render
+    from sim.world import quiet_stdout
 
-    with quiet_stdout():
-        pc = BulletClient(connection_mode=pb.DIRECT)
-        renderer, _ = load_renderer(pc, prefer_egl=setup["egl"])
-        world = SimWorld.build(setup["world"], pc, with_people=setup["people"])
-        pc.loadURDF(setup["urdf"], (0, 0, 0), useFixedBase=True,
-                    flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_MERGE_FIXED_LINKS)
+    pc, renderer = build_copy(setup["world"], setup["people"], setup["urdf"], setup["egl"])
     results.send(("ready", pc.getNumBodies()))
     K, near, far, depth_range = setup["K"], setup["near"], setup["far"], setup["depth_range"]
     depth_noise, rgb_noise, lidar = setup["depth_noise"], setup["rgb_noise"], setup["lidar"]
@@ -88,10 +107,7 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any) -> None:
             if msg is None:
                 break
             t, bodies, cam, scan = msg
-            for bid, (pos, orn, q) in enumerate(bodies):
-                pc.resetBasePositionAndOrientation(bid, pos, orn)
-                for j, v in enumerate(q):
-                    pc.resetJointState(bid, j, v)
+            pose_copy(pc, bodies)
             image = ranges = None
             if cam is not None:
                 frame_id, T, state = cam
@@ -113,7 +129,6 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any) -> None:
                 ranges = (frame_id, np.asarray(r, np.float32))
             results.send(("frame", Frame(t, image, ranges)))
     finally:
-        world.close()
         with contextlib.suppress(Exception), quiet_stdout():
             pc.disconnect()
     results.send(("closed", time.process_time()))

@@ -2,7 +2,10 @@
 
 Cameras render with PyBullet's EGL plugin when it loads (headless OpenGL; about 12-15 ms for
 640x480 RGB-D of the apartment on Mesa's software driver here, without shadows) and with the
-built-in TinyRenderer otherwise (about 100 ms); the choice is logged once per process. Depth is linearised from the z-buffer to metres
+built-in TinyRenderer otherwise (about 100 ms); the choice is logged once per process. The
+plugin's GL context works only in the thread that built the world; a render from another thread
+is drawn in that thread's copy of the world (:class:`_Egl`; the REPL builds its backend in one
+thread and ticks it in another: its frames were black). Depth is linearised from the z-buffer to metres
 along the optical axis (``far*near/(far-(far-near)*d)``); pixels beyond the camera's far plane
 are ``nan``. Segmentation masks are never part of a capture: only :class:`Oracle` hands them out,
 so perception code cannot use ground truth by accident.
@@ -17,9 +20,14 @@ the readings are the simulator's exact values.
 
 from __future__ import annotations
 
+import contextlib
 import logging
 import math
 import pkgutil
+import threading
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
 
 import cv2
 import numpy as np
@@ -37,10 +45,39 @@ log = logging.getLogger("homebot.sim")
 _LOGGED = False
 
 
+@dataclass
+class _Egl:
+    """The EGL plugin of one client and the thread that owns its GL context.
+
+    An EGL context is current in one thread only: the one that loaded the plugin (and, with it,
+    every body's shapes: the plugin must be loaded before the world is). Rendered from any other
+    thread, PyBullet's calls drew nothing and read back the last frame (black at first) or
+    crashed; the REPL builds its sim backend in one thread and ticks it in another. So a render
+    from another thread goes to that thread's *copy* of the world (built once by the ``copy``
+    the backend registered, :func:`set_copy`, posed from the client's state before each frame:
+    a snapshot of well under a millisecond) and renders there with its own context."""
+
+    plugin: int
+    owner: threading.Thread
+    copy: Callable[[], Any] | None = None
+    copies: dict[threading.Thread, Any] = field(default_factory=dict)
+    """By thread object, not ident: an ended thread's ident is reused, its context is not."""
+
+
+_EGL: dict[int, _Egl] = {}
+"""Per PyBullet client id (replaced whenever a client is given a renderer: ids are reused)."""
+
+
+def _client_id(pc) -> int:  # type: ignore[no-untyped-def]
+    return int(getattr(pc, "_client", id(pc)))
+
+
 def load_renderer(pc, prefer_egl: bool = True) -> tuple[int, str]:  # type: ignore[no-untyped-def]
-    """Load the EGL plugin into this client if possible: (renderer flag, its name)."""
+    """Load the EGL plugin into this client if possible: (renderer flag, its name). Call it in the
+    thread that builds the world, before the world is built."""
     global _LOGGED
     renderer, name = pb.ER_TINY_RENDERER, "tiny"
+    _EGL.pop(_client_id(pc), None)
     if prefer_egl:
         egl = pkgutil.get_loader("eglRenderer")
         if egl is not None:
@@ -48,14 +85,60 @@ def load_renderer(pc, prefer_egl: bool = True) -> tuple[int, str]:  # type: igno
                 plugin = pc.loadPlugin(egl.get_filename(), "_eglRendererPlugin")
             if plugin >= 0:
                 renderer, name = pb.ER_BULLET_HARDWARE_OPENGL, "egl"
+                _EGL[_client_id(pc)] = _Egl(plugin, threading.current_thread())
     if not _LOGGED:
         log.info("camera renderer: %s", "EGL plugin (hardware OpenGL path)" if name == "egl" else "TinyRenderer (software)")
         _LOGGED = True
     return renderer, name
 
 
+def set_copy(pc, copy: Callable[[], Any]) -> None:  # type: ignore[no-untyped-def]
+    """Register how to build a copy of this client's world (same bodies in the same order, EGL
+    loaded first, in the calling thread): what a render from another thread draws in."""
+    state = _EGL.get(_client_id(pc))
+    if state is not None:
+        state.copy = copy
+
+
+def release_copies(pc) -> None:  # type: ignore[no-untyped-def]
+    """Disconnect the other threads' copies of this client's world (the backend's close)."""
+    state = _EGL.pop(_client_id(pc), None)
+    for c in (state.copies.values() if state is not None else ()):
+        with contextlib.suppress(Exception), c_output_silenced():
+            c.disconnect()
+
+
+def _render_client(pc):  # type: ignore[no-untyped-def]
+    """The client to render ``pc``'s world with in this thread: itself in the thread that owns
+    its GL context, else this thread's copy of it, posed as ``pc`` is now."""
+    state = _EGL.get(_client_id(pc))
+    here = threading.current_thread()
+    if state is None or state.owner is here:
+        return pc
+    copy = state.copies.get(here)
+    if copy is None:
+        for gone in [t for t in state.copies if not t.is_alive()]:  # their contexts died with them
+            with contextlib.suppress(Exception), c_output_silenced():
+                state.copies.pop(gone).disconnect()
+        if state.copy is None:
+            from engine.errors import HomebotError
+
+            raise HomebotError("a camera of this simulation was rendered from a thread other than the one that "
+                               "built it, and its GL context works in that thread only",
+                               hint="build the simulation in the thread that ticks it")
+        copy = state.copies[here] = state.copy()
+    from sim.render_worker import pose_copy, snapshot
+
+    pose_copy(copy, snapshot(pc))
+    return copy
+
+
 def render(pc, T: np.ndarray, K: CameraIntrinsics, near: float, far: float, renderer: int, segmentation: bool = False):  # type: ignore[no-untyped-def]
-    """Render from optical frame ``T`` (z forward, x right, y down): rgb, metric depth, seg or None."""
+    """Render from optical frame ``T`` (z forward, x right, y down): rgb, metric depth, seg or None.
+    From a thread that does not own ``pc``'s GL context, the frame is drawn in this thread's copy
+    of the world (:class:`_Egl`)."""
+    if renderer == pb.ER_BULLET_HARDWARE_OPENGL:
+        pc = _render_client(pc)
     eye = T[:3, 3]
     target = eye + T[:3, 2]
     up = -T[:3, 1]
