@@ -62,7 +62,11 @@ def episode(world: str, robot: str, seed: int, budget: float, scan_matching: boo
         except Exception:  # noqa: BLE001 - GoalError: unreachable on this map
             missing.append(name)
     if out:
-        save_doors(doors, save_map(grid, out))
+        from skills.navigation.cli_map import save_surfaces
+
+        path = save_map(grid, out)
+        save_doors(doors, path)
+        save_surfaces(rep, grid, path)
     return {**a, "pose_m": math.hypot(x - t.x, y - t.y), "pose_deg": abs(math.degrees(math.remainder(yaw - t.yaw, 2 * math.pi))),
             "reachable": ok / max(len(P.approaches), 1), "missing": missing, "matched": rep.matched / max(rep.scans, 1),
             "sim": rep.sim_time, "wall": time.perf_counter() - t0}

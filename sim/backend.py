@@ -212,9 +212,9 @@ class SimBackend:
         """The occupancy grid the robot localises in, or None (dead reckoning) when there is none."""
         if self.map_path is None or not self.map_path.is_file():
             return None
-        from robots.localisation.maps import load_map  # the map_server format's reader (sim never imports skills)
+        from robots.localisation.maps import load_localisation_map  # sim never imports skills
 
-        return load_map(self.map_path)
+        return load_localisation_map(self.map_path)
 
     @staticmethod
     def _initial_pose(option, start: tuple[float, float, float]) -> Pose2D | None:  # type: ignore[no-untyped-def]

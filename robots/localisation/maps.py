@@ -177,3 +177,25 @@ def load_map(yaml_path: str | Path) -> OccupancyGrid:
             mid = (p >= fre) & (p <= occ)
             grid[mid] = np.round(99 * (p[mid] - fre) / (occ - fre)).astype(np.int8)
     return OccupancyGrid(grid, res, tuple(origin), occ, fre, meta={"yaml": str(path), "image": str(image)})
+
+
+def localisation_map_path(map_yaml: str | Path) -> Path:
+    """``<map>.loc.yaml`` beside a map: the fine map of measured surfaces the localiser uses."""
+    p = Path(map_yaml)
+    return p.with_name(p.stem + ".loc.yaml")
+
+
+def save_localisation_map(grid: OccupancyGrid, map_yaml: str | Path) -> Path:
+    """Write the localisation map beside ``map_yaml`` (map_server YAML + PNG: a fine grid)."""
+    loc = localisation_map_path(map_yaml)
+    return save_map(grid, loc, image=loc.with_suffix(".png").name)
+
+
+def load_localisation_map(map_yaml: str | Path) -> OccupancyGrid:
+    """The map the robot localises in: ``<map>.loc.yaml`` when ``homebot map build`` wrote one
+    (the surfaces where the laser measured them, on a fine grid: a 5 cm grid's cell centres are
+    up to 2.5 cm off every surface, and a room whose walls all sit near cell boundaries biases
+    the pose by that much), else the map itself. The navigation skills plan on the map itself;
+    a separate, finer localisation map is what ROS setups that run amcl on their own map do."""
+    loc = localisation_map_path(map_yaml)
+    return load_map(loc) if loc.is_file() else load_map(map_yaml)

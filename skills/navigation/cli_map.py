@@ -79,6 +79,17 @@ def build_map(backend, robot: str, resolution: float = 0.05, budget: float = 600
     return crop_to_known(close_boundaries(rep.grid, world_doors, inside=rep.start[:2])), world_doors, rep
 
 
+def save_surfaces(rep, grid, map_yaml):  # type: ignore[no-untyped-def]
+    """Write ``<map>.loc.yaml``: the surfaces where the laser measured them, on a 1 cm grid
+    (:func:`skills.navigation.mapping.surface_grid`), the map the robot's localiser uses."""
+    from robots.localisation.maps import save_localisation_map
+    from skills.navigation.mapping import surface_grid
+
+    if getattr(rep, "mapper", None) is None:
+        return None
+    return save_localisation_map(surface_grid(rep.mapper, grid), map_yaml)
+
+
 def build(args: argparse.Namespace) -> int:
     from engine.registry import backend_factory
     from skills.navigation.doors import save_doors
@@ -111,6 +122,7 @@ def build(args: argparse.Namespace) -> int:
         backend.close()
     path = save_map(grid, args.out)
     doors = save_doors(world_doors, path)
+    save_surfaces(rep, grid, path)
     g = grid
     free = float((g.data == 0).sum()) * g.resolution**2
     print(f"wrote {path}{f' and {doors.name}' if doors else ''} ({g.shape[1]}x{g.shape[0]} cells at {g.resolution:g} m, "

@@ -47,6 +47,8 @@ class ExploreReport:
     """Scans whose ICP match was accepted (the rest kept the odometry/IMU prior)."""
     start: tuple[float, float, float] = (0.0, 0.0, 0.0)
     """The initial pose that fixed the map frame."""
+    mapper: LogOddsMapper | None = None
+    """The log-odds mapper itself (its mean hit points make the fine localisation map)."""
 
 
 def _pose(p) -> tuple[float, float, float]:
@@ -146,7 +148,7 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
         reason = f"time budget of {budget:.0f} s spent"
     robot.base.command_velocity(0.0, 0.0, 0.0)
     return ExploreReport(close_furniture(crop_to_known(mapper.grid())), t, goals, mapper.scans, dist, reason,
-                         tuple(slam.pose), slam.stats.matched, tuple(start))  # type: ignore[arg-type]
+                         tuple(slam.pose), slam.stats.matched, tuple(start), mapper)  # type: ignore[arg-type]
 
 
 MIN_FRONTIER = 12

@@ -195,3 +195,48 @@ def map_agreement(built: OccupancyGrid, truth: np.ndarray, tolerance: float = 0.
     free_ok = float((~truth[free]).mean()) if free.any() else 0.0
     f1 = 2 * precision * recall / (precision + recall) if precision + recall > 0 else 0.0
     return {"precision": precision, "recall": recall, "free": free_ok, "f1": f1}
+
+
+def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float = 0.01) -> OccupancyGrid:
+    """The localisation map: the surfaces where the laser measured them, at ``resolution``.
+
+    A likelihood field built on a 5 cm grid puts every surface at the centre of the cell it
+    marked, up to half a cell (2.5 cm) from where it was measured, and the same offset holds for
+    every beam on that surface, so it does not average out: a room whose walls all lie near cell
+    boundaries biases the pose by that much (the apartment's kitchen: 5 cm at the sink). The
+    mapper keeps the mean end point of the beams that fell in each cell; here each occupied cell
+    of ``grid`` (on the mapper's cell lattice, e.g. cropped) becomes its mean hit point, joined by
+    a segment to its occupied 8-neighbours, rasterised on a grid ``k`` times finer; free cells are
+    ``grid``'s free cells (subdivided), the rest unknown. Cells marked occupied without any
+    measured hit (furniture completed from its legs, a doorway closed at the house's edge) are
+    left out: the laser never saw a surface there.
+    """
+    import cv2
+
+    k = max(1, round(grid.resolution / resolution))
+    fine = grid.resolution / k
+    gox, goy, _ = grid.origin
+    mox, moy, _ = mapper.origin
+    dr, dc = round((goy - moy) / grid.resolution), round((gox - mox) / grid.resolution)
+    h, w = grid.shape
+    counts = mapper.hit_count[dr : dr + h, dc : dc + w]
+    sums = mapper.hit_sum[dr : dr + h, dc : dc + w]
+    occ = (grid.data == OCCUPIED) & (counts > 0)
+    mean = np.zeros((h, w, 2))
+    mean[occ] = sums[occ] / counts[occ][:, None]
+    # fine pixel coordinates (col, row) of each mean point
+    px = np.zeros((h, w, 2), dtype=np.int32)
+    px[..., 0] = np.floor((mean[..., 0] - gox) / fine).astype(np.int32)
+    px[..., 1] = np.floor((mean[..., 1] - goy) / fine).astype(np.int32)
+    canvas = np.zeros((h * k, w * k), dtype=np.uint8)
+    rows, cols = np.nonzero(occ)
+    for r, c in zip(rows.tolist(), cols.tolist(), strict=True):
+        p = (px[r, c, 0].item(), px[r, c, 1].item())
+        canvas[min(max(p[1], 0), h * k - 1), min(max(p[0], 0), w * k - 1)] = 1
+        for nr, nc in ((r, c + 1), (r + 1, c - 1), (r + 1, c), (r + 1, c + 1)):
+            if 0 <= nr < h and 0 <= nc < w and occ[nr, nc]:
+                cv2.line(canvas, p, (px[nr, nc, 0].item(), px[nr, nc, 1].item()), 1, 1)
+    data = np.full(canvas.shape, UNKNOWN, dtype=np.int8)
+    data[np.kron(grid.data == FREE, np.ones((k, k), dtype=bool))] = FREE
+    data[canvas > 0] = OCCUPIED
+    return OccupancyGrid(data, fine, grid.origin, grid.occupied_thresh, grid.free_thresh)

@@ -1,0 +1,81 @@
+"""The localisation map of ``homebot map build``: surfaces where the laser measured them.
+
+A 5 cm occupancy grid puts a wall that lies on a cell boundary into whichever cell the noise
+and the drift pushed it (here both), and a likelihood field on it peaks at cell centres 2.5 cm
+off the wall, the same for every beam; the fine map of mean hit points keeps the wall where it
+was measured, and the filter's likelihood peaks at the true pose."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from robots.localisation.maps import load_localisation_map, localisation_map_path, save_localisation_map, save_map
+from robots.localisation.mcl import MonteCarloLocalizer
+from skills.navigation.explore import crop_to_known
+from skills.navigation.grid import OCCUPIED
+from skills.navigation.mapping import LogOddsMapper, surface_grid
+
+ROOM = (-1.496, -0.996, 1.504, 1.004)
+"""Walls 4 mm past 5 cm cell boundaries (the mapper's origin is (-2, -2)), all to the north-east:
+the coarse map marks the cells they are in, whose centres lie 2.1 cm further north-east."""
+
+
+def _scan(x: float, y: float, yaw: float, rng, n: int = 360) -> tuple[np.ndarray, np.ndarray]:
+    """Ranges of a lidar at (x, y, yaw) inside the rectangular room, 13 mm range noise."""
+    ang = np.linspace(-math.pi, math.pi, n, endpoint=False)
+    a = ang + yaw
+    c, s = np.cos(a), np.sin(a)
+    with np.errstate(divide="ignore"):
+        tx = np.where(c > 0, (ROOM[2] - x) / c, (ROOM[0] - x) / c)
+        ty = np.where(s > 0, (ROOM[3] - y) / s, (ROOM[1] - y) / s)
+    r = np.minimum(np.abs(tx), np.abs(ty))
+    return r + rng.normal(0, 0.013, n), ang
+
+
+def _built(rng):
+    m = LogOddsMapper(-2, -2, 2, 2, 0.05)
+    for k in range(12):
+        px, py = -0.8 + 0.15 * k, -0.3 + 0.05 * k
+        r, a = _scan(px, py, 0.3 * k, rng)
+        m.integrate(r, a, (px, py, 0.3 * k))
+    return m, crop_to_known(m.grid())
+
+
+def _peak(grid, scan, truth) -> tuple[float, float]:
+    mcl = MonteCarloLocalizer(grid)
+    d = np.arange(-0.06, 0.0601, 0.0025)
+    X, Y = np.meshgrid(d, d, indexing="ij")
+    poses = np.column_stack([truth[0] + X.ravel(), truth[1] + Y.ravel(), np.full(X.size, truth[2])])
+    bx, by = mcl._beams(scan[0], scan[1], (0.0, 0.0, 0.0), 120)
+    i = int(np.argmax(mcl._field(poses, bx, by, True).sum(axis=1)))
+    return float(X.ravel()[i]), float(Y.ravel()[i])
+
+
+def test_walls_on_cell_boundaries_stay_where_they_were_measured(tmp_path):
+    rng = np.random.default_rng(0)
+    mapper, grid = _built(rng)
+    fine = surface_grid(mapper, grid)
+    assert fine.resolution == 0.01 and fine.shape == (grid.shape[0] * 5, grid.shape[1] * 5)
+    # the north wall (y = 1.004): the 5 cm map's cells are centred 2.1 cm north of it
+    xs, ys = grid.cell_to_world(*np.nonzero(grid.data == OCCUPIED))
+    north = (np.abs(ys - 1.0) < 0.06) & (np.abs(xs) < 1.3)
+    assert abs(float(np.median(ys[north])) - 1.025) < 1e-6
+    fx, fy = fine.cell_to_world(*np.nonzero(fine.data == OCCUPIED))
+    on = (np.abs(fy - 1.0) < 0.04) & (np.abs(fx) < 1.3)
+    assert abs(float(np.mean(fy[on])) - 1.004) < 0.006
+    # the filter's likelihood, for scans from poses the map was not built from
+    worst_fine, worst_coarse = 0.0, 0.0
+    for truth in [(0.31, 0.22, 0.4), (-0.62, -0.41, 2.0), (0.9, 0.5, -1.2)]:
+        scan = _scan(*truth, rng)
+        worst_fine = max(worst_fine, math.hypot(*_peak(fine, scan, truth)))
+        worst_coarse = max(worst_coarse, math.hypot(*_peak(grid, scan, truth)))
+    assert worst_fine <= 0.005, worst_fine
+    assert worst_coarse > 2 * worst_fine  # what the fine map buys (the 5 cm grid's peak here: up to 1.25 cm off)
+    # the file beside the map: what the robot's localiser loads for that map
+    path = save_map(grid, tmp_path / "room.yaml")
+    save_localisation_map(fine, path)
+    assert localisation_map_path(path).name == "room.loc.yaml"
+    assert load_localisation_map(path).resolution == 0.01
+    assert load_localisation_map(path).shape == fine.shape
