@@ -248,6 +248,7 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
     """Object position and yaw errors of the per-object pipeline, against the oracle."""
     lib: dict[str, ObjectClass] = load_library(ROOT / "sim" / "worlds" / "apartment.yaml")
     pos_map, pos_cam, yaws, pos_pca = [], [], [], []
+    views_of: dict[tuple[int, str], list] = {}  # (seed, location) -> (view, object, pose, truth) of each view
     per_obj: list[dict] = []
     n_obj = n_fail = 0
     for fr in frames:
@@ -262,6 +263,7 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
                 n_fail += 1
                 continue
             op = object_pose(name, oc, fr.T_cam, cls, refine=args.refine)
+            views_of.setdefault((fr.seed, fr.location), []).append((fr.view, name, op, fr.truth[name][:3, 3]))
             pp = object_pose(name, oc, fr.T_cam, cls, refine="pca")
             T = fr.truth[name]
             truth = T[:3, 3]
@@ -287,6 +289,19 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
     if args.jsonl_objects:
         for r in per_obj:
             print(json.dumps({"section": "geometry", "kind": "object", **r}))
+    # the object memory fuses the views of an object that stayed (skills/perception/memory.py):
+    # each location's views in turn, from their own standpoints (own localisation errors)
+    from skills.perception.memory import ObjectMemory
+
+    fused = []
+    for group in views_of.values():
+        mem = ObjectMemory()
+        truth_of = {}
+        for view in sorted({v for v, *_ in group}):
+            mem.update([op for v, _, op, _ in group if v == view], float(view))
+            truth_of.update({name: t for v, name, _, t in group if v == view})
+        fused += [float(np.linalg.norm(np.array(e.pose.position) - truth_of[e.pose.label]))
+                  for e in mem.entries if e.fused >= 2 and e.pose.label in truth_of]
     loc = [fr.localisation_error_m for fr in frames]
     rows = [
         {"metric": "frames", "value": len(frames), "target": 200, "ok": len(frames) >= 200},
@@ -298,6 +313,9 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
         {"metric": f"object position error median, camera frame (cm), {args.refine}", "value": round(100 * statistics.median(pos_cam), 2) if pos_cam else None,
          "p90": round(100 * _pct(pos_cam, 90), 2), "target": TARGETS["position_median_cm"],
          "ok": bool(pos_cam) and 100 * statistics.median(pos_cam) <= TARGETS["position_median_cm"]},
+        {"metric": f"object position error median, map (cm), {args.refine}, the views fused in memory (n={len(fused)})",
+         "value": round(100 * statistics.median(fused), 2) if fused else None, "p90": round(100 * _pct(fused, 90), 2) if fused else None,
+         "target": TARGETS["position_median_cm"], "ok": bool(fused) and 100 * statistics.median(fused) <= TARGETS["position_median_cm"]},
         {"metric": "object position error median, map (cm), centroid only (3.1.3)", "value": round(100 * statistics.median(pos_pca), 2) if pos_pca else None,
          "p90": round(100 * _pct(pos_pca, 90), 2)},
         {"metric": "yaw error of elongated objects median (deg)", "value": round(statistics.median(yaws), 1) if yaws else None,

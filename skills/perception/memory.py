@@ -2,7 +2,10 @@
 
 Each entry is the last :class:`ObjectPose` of one object, the location it was seen on (the
 nearest location of the world file whose approach pose faces it) and when. Seeing the same
-label again within ``match_radius`` of an entry updates it (the object stays one entry); seeing a
+label again within ``match_radius`` of an entry updates it (the object stays one entry): within
+``fuse_radius`` the object has not moved and the views are fused (the entry's position is the
+mean of up to ``max_fused`` views, so each view's noise and the localiser's error at each
+standpoint average out); further away it was moved and the new pose replaces the old; seeing a
 location's surface again *without* an object that memory put there removes that entry (it was
 moved or taken), so "find the cola" never walks to where the cola used to be. ``find_object``
 asks :meth:`ObjectMemory.where` first.
@@ -25,11 +28,14 @@ class Memory:
     first_seen: float
     last_seen: float
     times_seen: int = 1
+    fused: int = 1  # views averaged into the position since it last moved
 
 
 @dataclass
 class ObjectMemory:
     match_radius: float = 0.15
+    fuse_radius: float = 0.04
+    max_fused: int = 8
     entries: list[Memory] = field(default_factory=list)
 
     def update(self, poses: list[ObjectPose], stamp: float, location: str | None = None,
@@ -51,6 +57,13 @@ class ObjectMemory:
                 matched.add(len(self.entries) - 1)
             else:
                 e = self.entries[best]
+                if best_d < self.fuse_radius:
+                    n = min(e.fused, self.max_fused - 1)
+                    mean = (n * np.array(e.pose.position) + pos) / (n + 1)
+                    p = p.model_copy(update={"position": [float(v) for v in mean]})
+                    e.fused = n + 1
+                else:
+                    e.fused = 1
                 e.pose, e.last_seen, e.times_seen = p, stamp, e.times_seen + 1
                 e.location = location or e.location
                 matched.add(best)
@@ -76,4 +89,4 @@ class ObjectMemory:
 
     def as_list(self) -> list[dict]:
         return [{"label": e.pose.label, "position": e.pose.position, "location": e.location, "last_seen": e.last_seen,
-                 "times_seen": e.times_seen} for e in self.entries]
+                 "times_seen": e.times_seen, "fused": e.fused} for e in self.entries]

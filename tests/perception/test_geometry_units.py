@@ -236,6 +236,22 @@ def test_memory_follows_a_moved_object_and_forgets_a_taken_one():
     assert m.where("milk") == []
 
 
+def test_memory_fuses_views_of_an_object_that_stayed_and_restarts_when_it_moves():
+    m = ObjectMemory()
+    rng = np.random.default_rng(0)
+    true = np.array([1.0, 0.0, 0.8])
+    views = true + rng.normal(0, 0.01, (6, 3))  # six views, each 1 cm off (noise, the localiser's error)
+    for k, v in enumerate(views):
+        m.update([_pose("cola", v)], float(k), "kitchen table")
+    (e,) = m.where("cola")
+    assert e.fused == 6 and e.times_seen == 6
+    np.testing.assert_allclose(e.pose.position, views.mean(axis=0), atol=1e-9)
+    assert np.linalg.norm(np.array(e.pose.position) - true) < np.median(np.linalg.norm(views - true, axis=1))
+    m.update([_pose("cola", (1.08, 0.0, 0.8))], 7.0, "kitchen table")  # moved 8 cm: the new view alone
+    (e,) = m.where("cola")
+    assert e.fused == 1 and e.pose.position == [1.08, 0.0, 0.8]
+
+
 def test_superlatives_and_relations():
     from skills.perception.library import ObjectClass
     from robots.hal import Pose2D
