@@ -16,7 +16,7 @@ and trusts the pump's pressure sensor.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -25,6 +25,8 @@ from skills.manipulation.motions import Grip
 
 CONTACT_N = 3.0
 """Wrist force change that means the hand touched something (N)."""
+STAGE_BACK = 0.12
+"""How much further back the base stands while a straight-arm grasp unfolds the arm (m)."""
 COLLISION_N = 12.0
 """Wrist force change that stops a horizontal approach: the hand hit something."""
 
@@ -97,6 +99,16 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     else:
         r = await body.open_hand()
     await body.align(_palm(body, grip, grip.tip))
+    backed = 0.0
+    if grip.base_advance:
+        # the arm unfolds in a joint-space sweep down in front of the body; for a tall thing on a
+        # low table the finger tips swept its top (a water bottle knocked over): unfold further
+        # back, the arm in the same pose relative to the base, and let the base bring it in
+        b = body.base_pose()
+        backed = STAGE_BACK
+        await body.base_rel(-backed, timeout=8.0)
+        grip = replace(grip, pre=grip.pre - backed * np.array([math.cos(b.yaw), math.sin(b.yaw), 0.0]),
+                       base_advance=grip.base_advance + backed)
     r = await stage(body, grip)
     if r != "done":
         pre = to_base(body.base_pose(), grip.tip + grip.pre)
@@ -256,6 +268,10 @@ async def release(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     r = await stage(body, grip)
     if r != "done":
         return Result(False, f"the hand cannot reach above the spot ({r})")
+    if grip.base_advance:  # a straight-arm place: the base brings the stretched arm over the spot
+        r = await body.base_rel(grip.base_advance, guard=lambda: float(np.linalg.norm(body.force())) > COLLISION_N, timeout=10.0)
+        if r == "guard":
+            return Result(False, "the wrist felt something while the base brought the arm in")
     r = await body.line(_palm(body, grip, grip.tip), speed=0.08)
     if r != "done":
         return Result(False, f"the line to the spot failed ({r})")
