@@ -50,7 +50,11 @@ states:
     skill: find_person
     params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes, views: 9, step_deg: 40}
     remap: {perception.person: them}
-    transitions: {succeeded: ask_name, not_found: report}
+    transitions: {succeeded: face_them, not_found: report}
+  face_them:                         # in front of the one seen, so the one asked is the one who answers
+    skill: go_to_person
+    params: {person: $them}
+    transitions: {else: ask_name}
   ask_name:                          # recovery: ask the person
     skill: ask
     params: {question: "Hello, I am looking for ${name}. What is your name?", expect: name}
