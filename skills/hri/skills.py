@@ -271,7 +271,9 @@ class StorageLocation(Skill):
         if not word or wp is None:
             self.outcome_msg = "no object named" if not word else "no arena loaded (no world file)"
             return FAILED
-        arena = yaml.safe_load(open(wp, encoding="utf-8")) or {}
+        from pathlib import Path
+
+        arena = yaml.safe_load(Path(wp).read_text(encoding="utf-8")) or {}
         cat = next((o.get("category") for o in arena.get("objects", []) if o.get("name") == word), None)
         for c in arena.get("categories", []) or []:
             if word in (c.get("singular"), c.get("plural")):
@@ -288,8 +290,8 @@ class StorageLocation(Skill):
         return SUCCEEDED
 
 
-from skills.hri.follow import FollowPerson as _FollowPerson  # noqa: E402 - the tracker lives in its own module
-from skills.hri.follow import GoToPerson as _GoToPerson  # noqa: E402
+from skills.hri.follow import FollowPerson as _FollowPerson
+from skills.hri.follow import GoToPerson as _GoToPerson
 
 
 class FollowPerson(_FollowPerson):

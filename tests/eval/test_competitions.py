@@ -15,9 +15,9 @@ from typing import Any
 import pytest
 
 from engine.dsl.validate import Validator
-from skills.perception.models import ObjectPose
 from sim.competitions import COMPETITIONS, MISSIONS_DIR, on_piece, stage
 from sim.worlds import world_path
+from skills.perception.models import ObjectPose
 
 WORLD = world_path("apartment").resolve()
 
