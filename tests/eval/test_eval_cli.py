@@ -37,3 +37,23 @@ def test_competition_missions_are_episodes_and_unknown_ones_are_refused() -> Non
     with pytest.raises(HomebotError, match="no competition mission 'storing'") as exc:
         _jobs(args_of("storing"))
     assert "storing_groceries" in (exc.value.hint or "")
+
+
+def test_gpsr_is_three_commands_drawn_for_the_world_100_points_each(monkeypatch: pytest.MonkeyPatch) -> None:
+    import sim.eval_cli
+    from sim.competitions import episode as mission_episode
+
+    ran: list[tuple[str, int]] = []
+
+    def fake(job: dict) -> dict:  # a command episode: the first two succeed, the third fails
+        ran.append((job["sentence"], job["seed"]))
+        ok = len(ran) < 3
+        return {"tasks": ["navigate(to=kitchen)"], "success": ok, "outcome": "succeeded" if ok else "failed", "sim_s": 10.0,
+                "failure": None if ok else {"task": "navigate(to=kitchen)", "state": None, "reason": "blocked"}}
+
+    monkeypatch.setattr(sim.eval_cli, "episode", fake)
+    line = mission_episode({"mission": "gpsr", "seed": 2, "robot": "hsr", "world": "apartment", "time_limit": 60.0, "record": None})
+    assert [s for _, s in ran] == [20, 21, 22] and len({c for c, _ in ran}) == 3
+    assert line["sentence"] == " | ".join(c for c, _ in ran)
+    assert [c["points"] for c in line["checks"]] == [100, 100, 0] and line["score"] == round(200 / 300, 3)
+    assert line["success"] is False and line["failure"]["reason"] == "blocked" and line["sim_s"] == 30.0
