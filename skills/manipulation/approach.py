@@ -116,12 +116,14 @@ def arm_clears_edge(body: Body, grip: Grip, base: Pose2D, surface: Surface | Non
     top wherever they are over it, at the grasp and the pre-grasp. The HSR's torso low and its arm
     rising to a hand just over a 0.79 m table ran the arm link into the table edge (428 N, the
     hand stalled 3 cm high and 2 cm short)."""
-    if not _edged(surface) or surface.edge_point is None or grip.vertical or grip.flip:  # type: ignore[union-attr]
+    if grip.motion not in ("high_horizontal", "medium_straight"):  # a door's lever, a drawer handle: no top
         return True
-    n = _normal(surface, np.zeros(2))
-    e = np.asarray(surface.edge_point[:2], float)  # type: ignore[union-attr]
-    top = float(surface.height)  # type: ignore[union-attr]
+    if surface is None or surface.edge_point is None or surface.kind == "floor":
+        return True
     c, s_ = math.cos(base.yaw), math.sin(base.yaw)
+    n = _normal(surface, np.array([c, s_]))
+    e = np.asarray(surface.edge_point[:2], float)
+    top = float(surface.height)
     R = np.array([[c, s_, 0.0], [-s_, c, 0.0], [0.0, 0.0, 1.0]]) @ grip.R
     for tip_map in (grip.tip, grip.tip + grip.pre):
         T = body.palm_for_tip(R, to_base(base, tip_map))
@@ -150,7 +152,8 @@ def plan_approach(body: Body, grip: Grip, yaw: float, surface: Surface | None,
     left = np.array([-fwd[1], fwd[0]])
     off = float(getattr(body.kin, "arm_plane_offset", 0.0))
     tip = grip.tip[:2]
-    edge = np.array(surface.edge_point[:2]) if _edged(surface) and surface.edge_point is not None else None  # type: ignore[union-attr]
+    edge = np.array(surface.edge_point[:2]) if surface is not None and surface.edge_point is not None \
+        and surface.kind != "floor" else None
     normal = _normal(surface, fwd)
     ok: list[float] = []
     for s in np.arange(0.15, 1.0, 0.01):
