@@ -56,8 +56,9 @@ def one(seed: int, mcap: Path | None, image_hz: float, image_scale: float = 0.5)
     counts = dict(rec.counts) if rec is not None else {}
     workers = [getattr(c, "worker", None) for c in (rec.collectors if rec is not None else [])]
     worker_cpu = sum(w.cpu or 0.0 for w in workers if w is not None)
+    worker_start = sum(w.startup_cpu or 0.0 for w in workers if w is not None)
     backend.close()
-    return {"wall": wall, "cpu": cpu, "worker_cpu": worker_cpu, "sim": result.time, "ok": result.succeeded, "pose": (p.x, p.y, p.yaw), "counts": counts}
+    return {"wall": wall, "cpu": cpu, "worker_cpu": worker_cpu, "worker_start": worker_start, "sim": result.time, "ok": result.succeeded, "pose": (p.x, p.y, p.yaw), "counts": counts}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -87,7 +88,7 @@ def main(argv: list[str] | None = None) -> int:
             images = rec["counts"].get("/camera/color", 0)
             print(f"seed {seed}: plain {plain['wall']:.2f} s, recording {rec['wall']:.2f} s "
                   f"(+{100 * (rec['wall'] / plain['wall'] - 1):.1f} %); main-process CPU {plain['cpu']:.2f} s plain, "
-                  f"{rec['cpu']:.2f} s recording, render worker {rec['worker_cpu']:.2f} s; {rec['sim']:.2f} s simulated, {images} images, "
+                  f"{rec['cpu']:.2f} s recording, render worker {rec['worker_cpu']:.2f} s ({rec['worker_start']:.2f} s of it its start); {rec['sim']:.2f} s simulated, {images} images, "
                   f"{path.stat().st_size / 1e6:.1f} MB; same end pose as without recording: "
                   f"{'yes' if unchanged else f'NO ({d:.4f} m apart)'}", flush=True)
     overhead = rec_total / plain_total - 1

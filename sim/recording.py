@@ -58,12 +58,26 @@ class SensorCollector:
             self._next_image = t + 1.0 / rec.image_hz
         if scan:
             self._next_scan = t + 1.0 / TF_HZ
+        if scan and self._own_scan(rec, t):
+            scan = False
         if image or scan:
             if self.worker.error is None:
                 self.worker.request(t, image=image, scan=scan)
             else:
                 self._in_process(rec, image, scan)
         self._log(rec, self.worker.ready())
+
+    def _own_scan(self, rec: Any, t: float) -> bool:
+        """Log the scan the robot itself took this tick (its localiser's), if it took one: what it
+        saw, and no ray cast for the worker."""
+        last = getattr(self.lidar, "_last", None)  # BelievedLidar keeps this tick's scan
+        if last is None or self.backend.time - last[0] > 0.5 / TF_HZ:
+            return False
+        from robots.recording import log_scan
+
+        s = last[1]
+        log_scan(rec, t, s.frame_id or self.lidar.frame_id, s.angle_min, s.angle_max, s.ranges)
+        return True
 
     def _in_process(self, rec: Any, image: bool, scan: bool) -> None:
         """The worker failed: capture on this thread (slow, but the recording stays whole)."""

@@ -97,7 +97,7 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any) -> None:
     from sim.world import quiet_stdout
 
     pc, renderer = build_copy(setup["world"], setup["people"], setup["urdf"], setup["egl"])
-    results.send(("ready", pc.getNumBodies()))
+    results.send(("ready", (pc.getNumBodies(), time.process_time())))
     K, near, far, depth_range = setup["K"], setup["near"], setup["far"], setup["depth_range"]
     depth_noise, rgb_noise, lidar = setup["depth_noise"], setup["rgb_noise"], setup["lidar"]
     rng = np.random.default_rng(0)
@@ -178,6 +178,8 @@ class RenderWorker:
         self.bodies = backend.pc.getNumBodies()
         self.proc: Any = None
         self.cpu: float | None = None
+        self.startup_cpu: float | None = None
+        """Of which: its start (interpreter, imports, building the world)."""
         """The worker process's CPU seconds, once it has closed (start-up and world build included)."""
         self._frames: queue.SimpleQueue[Frame] = queue.SimpleQueue()
         self.pending = 0
@@ -217,8 +219,10 @@ class RenderWorker:
                     self.pending = 0
                     self._done.notify_all()
                 return
-            if kind == "ready" and value != self.bodies:
-                self.error = f"the render worker's world has {value} bodies, the simulation {self.bodies}"
+            if kind == "ready":
+                bodies, self.startup_cpu = value
+                if bodies != self.bodies:
+                    self.error = f"the render worker's world has {bodies} bodies, the simulation {self.bodies}"
             elif kind == "error":
                 with self._done:
                     self.error = f"the render worker failed: {value}"
