@@ -124,6 +124,7 @@ class OpenDrawer(ManipulationSkill):
             return self.fail("not_reachable" if "did not reach" in err else FAILED, err)
         reasons: list[str] = []
         stuck = 0
+        last_out: float | None = None
         for attempt in range(self.params.attempts):
             b = body.base_pose()
             fwd = np.array([math.cos(b.yaw), math.sin(b.yaw), 0.0])
@@ -170,10 +171,10 @@ class OpenDrawer(ManipulationSkill):
             body.zero_ft()
             await body.close_hand()
             await self.sleep(0.3)
+            left = await centre_on(body, (0.0, 0.0, 1.0))
             if holding_something(body):
-                left = await centre_on(body, (0.0, 0.0, 1.0))
                 self.ctx.log(f"open_drawer: closed on the handle, {left:.0f} N left after centring")
-            if not holding_something(body):
+            else:
                 reasons.append(f"the fingers closed on nothing (gap {body.gap() * 1000:.0f} mm)")
                 await body.open_hand()
                 await arm_back(body)
@@ -192,10 +193,14 @@ class OpenDrawer(ManipulationSkill):
             self.write("drawer.opening", float(travel))
             if r == "guard" and still and travel < 0.05:
                 return self.fail("drawer_stuck", f"the drawer held against {STOP_N:.0f} N after {travel * 100:.0f} cm")
-            if r == "guard" and still:
+            stop_felt = r == "guard" and still
+            if stop_felt and travel >= MIN_OPEN:
                 self.ctx.log(f"open_drawer: pulled {travel * 100:.0f} cm to the stop")
                 return SUCCEEDED
-            reasons.append(f"the handle slipped out of the hand after {travel * 100:.0f} cm ({r})")
+            if stop_felt:  # early: a jolt, a snag or a short drawer; the camera tells
+                reasons.append(f"a stop was felt after only {travel * 100:.0f} cm")
+            else:
+                reasons.append(f"the handle slipped out of the hand after {travel * 100:.0f} cm ({r})")
             self.ctx.log(f"open_drawer: attempt {attempt + 1}: {reasons[-1]}")
             # the hand let go: how far out is the drawer now? (its handle, seen again)
             b2 = body.base_pose()
@@ -208,6 +213,10 @@ class OpenDrawer(ManipulationSkill):
                 self.ctx.log(f"open_drawer: the handle is {out * 100:.0f} cm out now")
                 if out >= MIN_OPEN:
                     return SUCCEEDED
+                if stop_felt and last_out is not None and abs(out - last_out) < 0.02 and out > 0.1:
+                    self.ctx.log(f"open_drawer: the drawer stops at {out * 100:.0f} cm (felt twice)")
+                    return SUCCEEDED
+                last_out = out
                 if out < 0.03 and feel.max_f > STOP_N:
                     stuck += 1
                     if stuck >= 2 or attempt == self.params.attempts - 1:
@@ -358,12 +367,15 @@ async def grasp_bar(sk, body: Body, h: np.ndarray, yaw: float, R: np.ndarray, ce
     body.zero_ft()
     await body.close_hand()
     await sk.sleep(0.3)
-    if not holding_something(body):
-        await body.open_hand()
-        await arm_back(body)
-        return f"grasp_failed: the fingers closed on nothing (gap {body.gap() * 1000:.0f} mm)"
+    # comply first: a hand closed off the bar's centre presses it sideways, and a finger that
+    # cannot reach it reads as closed until the hand comes over
     await centre_on(body, (1.0, 0.0, 0.0))  # along the approach: the closing fingers push or pull the palm
     left = await centre_on(body, centre_axis)
+    if not holding_something(body):
+        gap = body.gap()
+        await body.open_hand()
+        await arm_back(body)
+        return f"grasp_failed: the fingers closed on nothing (gap {gap * 1000:.0f} mm)"
     sk.ctx.log(f"{sk.name}: closed on the {what} handle, {left:.0f} N left after centring")
     return None
 
@@ -462,6 +474,9 @@ class OpenFridge(ManipulationSkill):
         self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
         if ang is None or ang < math.radians(20):
             return self.fail("door_stuck", f"the {frame.name}'s door did not follow the hand ({r})")
+        if ang < arc - math.radians(20):
+            return self.fail("grasp_failed", f"the handle left the hand at {math.degrees(ang):.0f} of {self.params.arc_deg:.0f} deg "
+                                             f"({'let go' if not still else r})")
         return SUCCEEDED
 
 
