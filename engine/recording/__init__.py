@@ -1,9 +1,9 @@
 """Recordings and the live stream of a run: MCAP files and Foxglove's WebSocket protocol.
 
 One :class:`Recorder` owns a ``foxglove.Context`` whose channels feed every sink at once: an MCAP
-file (``homebot run --mcap FILE``) and/or a WebSocket server on 127.0.0.1 speaking
-``foxglove.websocket.v1`` (``--live [--port P]``), so the file and the stream carry the same
-channels. Messages are stamped with the run's *simulated* time (nanoseconds from 0), so a file
+file (``homebot run --mcap FILE``) and/or a WebSocket server on 127.0.0.1 speaking Foxglove's
+protocol under both its names, ``foxglove.sdk.v1`` and ``foxglove.websocket.v1`` (``--live [--port
+P]``; :mod:`engine.recording.relay`), so the file and the stream carry the same channels. Messages are stamped with the run's *simulated* time (nanoseconds from 0), so a file
 lines up with the JSON Lines trace tick by tick.
 
 The engine side records what the engine knows (active states, the task queue, log lines, the

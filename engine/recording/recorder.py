@@ -87,9 +87,16 @@ class Recorder:
             except Exception as exc:  # noqa: BLE001 - the SDK's error types are not public
                 raise HomebotError(f"cannot write the recording {str(self.path)!r}: {exc}",
                                    hint="check that the directory exists and is writable") from None
+        self.relay: Any = None
         if live_port is not None:
-            try:
-                self.server = fg.start_server(name=name, host=LIVE_HOST, port=int(live_port), context=self.ctx)
+            relay = _relay_available()
+            try:  # behind the relay (both protocol names), the SDK's server takes a private port
+                self.server = fg.start_server(name=name, host=LIVE_HOST, port=0 if relay else int(live_port),
+                                              context=self.ctx)
+                if relay:
+                    from engine.recording.relay import Relay
+
+                    self.relay = Relay(LIVE_HOST, int(live_port), int(self.server.port))
             except Exception as exc:  # noqa: BLE001
                 self.close()
                 raise HomebotError(f"cannot serve the live stream on {LIVE_HOST}:{live_port}: {exc}",
@@ -97,6 +104,9 @@ class Recorder:
 
     @property
     def port(self) -> int | None:
+        """The live stream's port: the relay's, else the SDK server's (None: no live stream)."""
+        if self.relay is not None:
+            return int(self.relay.port)
         return None if self.server is None else int(self.server.port)
 
     # -- channels -------------------------------------------------------------------------
@@ -183,9 +193,21 @@ class Recorder:
         if self.writer is not None:
             self.writer.close()
             self.writer = None
+        if getattr(self, "relay", None) is not None:
+            self.relay.close()
+            self.relay = None
         if self.server is not None:
             self.server.stop()
             self.server = None
+
+
+def _relay_available() -> bool:
+    """The relay that also accepts ``foxglove.websocket.v1`` needs the websockets package."""
+    try:
+        import websockets.asyncio.server  # noqa: F401
+    except ImportError:
+        return False
+    return True
 
 
 def queue_state(queue: Any) -> dict[str, Any]:

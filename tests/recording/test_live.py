@@ -104,3 +104,37 @@ def test_live_listens_on_localhost_only() -> None:
         assert LIVE_HOST == "127.0.0.1"
     finally:
         rec.close()
+
+
+def test_live_accepts_the_older_protocol_name() -> None:
+    """A viewer that offers only ``foxglove.websocket.v1`` (which the SDK's own server refuses)
+    is served through the relay: serverInfo, the advertised channels, and their messages."""
+    from engine.recording import Recorder
+    from engine.recording.recorder import ACTIVE_SCHEMA
+
+    rec = Recorder(live_port=0)
+    try:
+        rec.log_json("/mission/active", ACTIVE_SCHEMA, {"tick": 0, "t": 0.0, "status": "running", "active": ["a"]})
+        with _connect_only(rec.port, ["foxglove.websocket.v1"]) as ws:
+            assert ws.subprotocol == "foxglove.websocket.v1"
+            info = json.loads(ws.recv(timeout=5))
+            assert info["op"] == "serverInfo"
+            adv = json.loads(ws.recv(timeout=5))
+            assert adv["op"] == "advertise"
+            (ch,) = [c for c in adv["channels"] if c["topic"] == "/mission/active"]
+            ws.send(json.dumps({"op": "subscribe", "subscriptions": [{"id": 7, "channelId": ch["id"]}]}))
+            time.sleep(0.2)  # the subscription reaches the SDK's server through the relay
+            rec.t = 1.25
+            rec.log_json("/mission/active", ACTIVE_SCHEMA, {"tick": 25, "t": 1.25, "status": "running", "active": ["b"]})
+            frame = ws.recv(timeout=5)
+            while isinstance(frame, str):  # status or other text ops
+                frame = ws.recv(timeout=5)
+            sid, log_time = struct.unpack_from("<IQ", frame, 1)
+            assert frame[0] == 0x01 and sid == 7 and log_time == 1_250_000_000
+            assert json.loads(frame[13:])["active"] == ["b"]
+    finally:
+        rec.close()
+
+
+def _connect_only(port: int, protocols: list[str]):  # type: ignore[no-untyped-def]
+    return ws_client.connect(f"ws://127.0.0.1:{port}", subprotocols=protocols, open_timeout=5)
