@@ -1,6 +1,6 @@
 """The manipulation skills mission files name: ``approach``, ``pick``, ``place``, ``hand_over``,
-``take_from_person``, ``open_door``, ``close_door``, ``open_drawer``, ``close_drawer``,
-``open_fridge``, ``close_fridge``.
+``open_door`` here; ``take_from_person``, ``close_door``, ``open_drawer``, ``close_drawer``,
+``open_fridge``, ``close_fridge`` in :mod:`skills.manipulation.whole_body`.
 
 Each is an :class:`engine.async_skill.AsyncSkill`: straight-line code that gives the tick back at
 every wait, so it runs across many ticks (RUNNING) and never blocks one. Halted, a skill stops the
