@@ -198,12 +198,15 @@ class RenderWorker:
         ctx = mp.get_context("spawn")  # never fork a process that holds a GL context and threads
         req_r, self._req = ctx.Pipe(duplex=False)
         self._res, res_w = ctx.Pipe(duplex=False)
-        self.proc = ctx.Process(target=_serve, args=(req_r, res_w), name="homebot-render", daemon=True)
-        self.proc.start()
-        req_r.close()
-        res_w.close()
+        proc = ctx.Process(target=_serve, args=(req_r, res_w), name="homebot-render", daemon=True)
+        try:
+            proc.start()  # refused in a daemonic process (a multiprocessing.Pool's worker)
+        finally:
+            req_r.close()
+            res_w.close()
         self._receiver = threading.Thread(target=self._receive, name="homebot-render-rx", daemon=True)
         self._receiver.start()
+        self.proc = proc
 
     def _alive(self) -> bool:
         return self._sender.is_alive() if self.proc is None else self.proc.is_alive()
@@ -298,7 +301,11 @@ class RenderWorker:
                             self.error = "the render worker stopped"
             self._out.put(None)
             self._sender.join(timeout=30.0)
-            if self.proc is not None:
+            if self.proc is None:  # never started: close the pipe ends it would have used
+                for end in (getattr(self, "_req", None), getattr(self, "_res", None)):
+                    if end is not None:
+                        end.close()
+            else:
                 self._receiver.join(timeout=10.0)
                 self.proc.join(timeout=10.0)
                 if self.proc.is_alive():
