@@ -242,7 +242,7 @@ def place_episode(kind: str, robot: str, seed: int) -> dict:
 def home_pick_episode(motion: str, robot: str, seed: int) -> dict:
     """In ``WORLD`` (seeded placements): the robot stands at the approach pose of a location with
     objects on its top (seeded choice), measures one of them (seeded) in depth and picks it (motion
-    auto); success: in the gripper and lifted, by the oracle."""
+    auto); success: in the gripper and lifted or carried off its top, by the oracle."""
     from sim.backend import SimBackend
     from sim.worlds.loader import load_world
 
@@ -265,7 +265,14 @@ def home_pick_episode(motion: str, robot: str, seed: int) -> dict:
         out, t, logs, _ = run_skill(b, "pick", {}, {"object": obj, "surface": surf})
         held = _held(b, o.name)
         lifted = float(b.oracle.object_pose(o.name)[2, 3]) - z0
-        ok = held and lifted > 0.03
+        # carried: lifted, or held away from above its top (the pick's carry pose is lower than a
+        # 0.75 m table: the object comes off the support downwards)
+        f = kinds[o.on]
+        p = b.oracle.object_pose(o.name)[:3, 3]
+        c, s_ = math.cos(math.radians(f.pose[2])), math.sin(math.radians(f.pose[2]))
+        dx, dy = p[0] - f.pose[0], p[1] - f.pose[1]
+        off = abs(c * dx + s_ * dy) > f.size[0] / 2 or abs(-s_ * dx + c * dy) > f.size[1] / 2
+        ok = held and (lifted > 0.03 or off)
         return {"outcome": out, "success": bool(ok), "time": t, "object": o.name, "on": o.on, "held": held,
                 "lifted": round(lifted, 3), "reason": "" if ok else (logs[-1] if logs else "")}
     finally:
