@@ -13,8 +13,10 @@ Ground truth for tests and for explicitly named oracles lives in :class:`Oracle`
 from __future__ import annotations
 
 import contextlib
+import functools
 import math
 import os
+import weakref
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
@@ -154,8 +156,7 @@ class SimBackend:
                                   ideal_sensors=bool(ideal_sensors or self.spec.geometry.ideal_sensors))
         self.world.names[self.robot.body] = f"robot {description.name}"
         # a camera rendered from another thread draws in that thread's copy of the world (sim/sensors.py)
-        set_copy(self.pc, lambda: build_copy(self.spec, bool(self.world.people), str(description.urdf()),
-                                             self.renderer_name == "egl")[0])
+        set_copy(self.pc, functools.partial(_world_copy, weakref.ref(self), str(description.urdf())))
         self._open_doors(open_doors)
         self.map_path = Path(map) if map is not None else world_map_path(self.world_path)
         self.robot.use_map(self._localisation_map(), self._initial_pose(initial_pose, (sx, sy, syaw)))
@@ -312,6 +313,15 @@ class SimBackend:
         release_copies(self.pc)
         with contextlib.suppress(Exception), quiet_stdout():
             self.pc.disconnect()
+
+
+def _world_copy(ref: weakref.ref[SimBackend], urdf: str) -> Any:
+    """A copy of a backend's world for another thread's renders (held weakly: a backend left
+    unclosed can still be collected)."""
+    b = ref()
+    if b is None:
+        raise HomebotError("the simulation backend is gone")
+    return build_copy(b.spec, bool(b.world.people), urdf, b.renderer_name == "egl")[0]
 
 
 def create_backend(robot: str | None = None, world: str | None = None, seed: int = 0, gui: bool = False,
