@@ -18,7 +18,11 @@ states:
   name_person:
     skill: name_of
     params: {value: $person}
-    transitions: {else: has_destination}
+    transitions: {else: find}
+  find:                              # the person to follow, in view before they are asked to walk
+    skill: find_person
+    params: {views: 5}
+    transitions: {succeeded: has_destination, not_found: has_destination}
   has_destination:
     skill: check
     params: {condition: "$to != null"}
@@ -26,15 +30,11 @@ states:
   start_to:
     skill: say
     params: {text: "I will follow you, ${name}. Please walk to the ${to}."}
-    transitions: {else: find}
+    transitions: {else: track}
   start:
     skill: say
     params: {text: "I will follow you, ${name}. Please walk ahead."}
-    transitions: {else: find}
-  find:                              # the person to follow, in view before the walk starts
-    skill: find_person
-    params: {views: 3}
-    transitions: {succeeded: track, not_found: track}
+    transitions: {else: track}
   track:
     skill: follow_person
     transitions: {succeeded: arrived, lost: lost, not_found: report}

@@ -35,7 +35,8 @@ class FollowParams(BaseModel):
     person: Any = Field(None, description="who to follow (a Person perception wrote; default perception.person, else the nearest seen)")
     gap: float = Field(1.0, ge=0.5, le=3.0, description="metres to keep behind the person")
     period: float = Field(0.5, gt=0.0, le=5.0, description="seconds between camera captures")
-    gate: float = Field(1.5, gt=0.0, le=5.0, description="metres a person may move between two sightings and still be the one followed")
+    gate: float = Field(1.5, gt=0.0, le=5.0, description="metres a person may move between two sightings 0 s apart and still be "
+                                                         "the one followed (plus 1 m per second between sightings)")
     lost_after: float = Field(8.0, gt=0.0, le=60.0, description="seconds without a sighting before the person counts as lost")
     arrive_still: float = Field(4.0, gt=0.0, le=60.0, description="seconds the person stands still before the walk counts as over")
     timeout: float = Field(300.0, gt=0.0, description="seconds of runner time at most")
@@ -80,7 +81,9 @@ class FollowPerson(Skill):
             best = min(people, key=lambda p: math.hypot(p.position[0] - rp.x, p.position[1] - rp.y))
         else:
             best = min(people, key=lambda p: math.hypot(p.position[0] - self._track[0], p.position[1] - self._track[1]))
-            if math.hypot(best.position[0] - self._track[0], best.position[1] - self._track[1]) > self.params.gate:
+            # the gate widens with the time since the last sighting (a person walks up to ~1 m/s)
+            gate = self.params.gate + 1.0 * (self.ctx.clock.now() - self._seen_at)
+            if math.hypot(best.position[0] - self._track[0], best.position[1] - self._track[1]) > gate:
                 return  # someone else: not the person followed
         now = self.ctx.clock.now()
         self._track = (float(best.position[0]), float(best.position[1]))
