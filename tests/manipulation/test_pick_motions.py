@@ -52,3 +52,52 @@ def test_motion_picks_its_object_off_the_support(motion: str, robot: str, seed: 
         assert z > 0.05  # not on the floor (for the floor pick: lifted from it)
     finally:
         b.close()
+
+
+def test_pick_stands_clear_of_a_bin_where_the_square_approach_would_be(tmp_path: Path) -> None:
+    """Approach (4.1) with something in the way: a waste bin stands beside the base pose square to
+    the table edge; the lidar sees it, the base stands elsewhere (turned) and never touches it, and
+    the can is picked. Without the scan this is the headline's failure: not_reachable, "the base
+    could not reach the approach pose (collision)"."""
+    import math
+    from types import SimpleNamespace
+
+    import yaml
+
+    from skills.manipulation.approach import grip_and_base
+    from skills.manipulation.body import Body
+
+    sc = scene("high_horizontal", "hsr", 3, out_dir=tmp_path)
+    b = SimBackend("hsr", world=sc.path, seed=3, echo=None, people=False)
+    try:
+        obj, surf = perceive(b, sc.object)
+        body = Body(SimpleNamespace(ctx=SimpleNamespace(robot=b.robot)))
+        _, square = grip_and_base(body, obj, surf, "high_horizontal", obstacles=None)
+        assert square is not None
+    finally:
+        b.close()
+    left = (-math.sin(square.yaw), math.cos(square.yaw))
+    fwd = (math.cos(square.yaw), math.sin(square.yaw))
+    bin_xy = (square.x + 0.15 * left[0] + 0.05 * fwd[0], square.y + 0.15 * left[1] + 0.05 * fwd[1])
+    doc = yaml.safe_load(sc.path.read_text(encoding="utf-8"))
+    doc["furniture"].append({"name": "bin", "kind": "trash_bin", "room": "room", "pose": [round(bin_xy[0], 3), round(bin_xy[1], 3), 0.0],
+                             "size": [0.2, 0.2, 0.4]})
+    back = (square.x - 0.35 * fwd[0], square.y - 0.35 * fwd[1])  # start behind it
+    doc["robot_start"] = [round(back[0], 3), round(back[1], 3), round(math.degrees(square.yaw), 1)]
+    doc["furniture"][0]["approach"] = list(doc["robot_start"])  # the world file's own pose is where the bin is
+    sc.path.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+    b = SimBackend("hsr", world=sc.path, seed=3, echo=None, people=False)
+    try:
+        obj, surf = perceive(b, sc.object)
+        touched: list[float] = []
+
+        def watch(info) -> None:  # type: ignore[no-untyped-def]
+            if b.pc.getContactPoints(bodyA=b.robot.body, bodyB=b.world.pieces["bin"]):
+                touched.append(info.t)
+
+        out, _, logs = run_skill(b, "pick", {"motion": "high_horizontal"}, {"object": obj, "surface": surf}, hooks=(watch,))
+        assert out == "succeeded", logs
+        assert not touched, f"the robot touched the bin at {touched[:3]}"
+        assert _near_hand(b, sc.object) < 0.08
+    finally:
+        b.close()
