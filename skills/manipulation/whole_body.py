@@ -191,8 +191,8 @@ class OpenDrawer(ManipulationSkill):
             await body.open_hand()
             await leave(self, body)
             self.write("drawer.opening", float(travel))
-            if r == "guard" and still and travel < 0.05:
-                return self.fail("drawer_stuck", f"the drawer held against {STOP_N:.0f} N after {travel * 100:.0f} cm")
+            if r == "guard" and still and travel < 0.03 and feel.max_f > feel.stuck:
+                return self.fail("drawer_stuck", f"the drawer held against {feel.max_f:.0f} N after {travel * 100:.0f} cm")
             stop_felt = r == "guard" and still
             if stop_felt and travel >= MIN_OPEN:
                 self.ctx.log(f"open_drawer: pulled {travel * 100:.0f} cm to the stop")
