@@ -60,6 +60,7 @@ async def stage(body: Body, grip: Grip) -> str:
     if grip.flip or grip.vertical:
         candidates.append(near + np.array([0.0, 0.0, 0.25 if grip.flip else 0.05]))
     candidates += [np.array([max(near[0] - d, 0.15), near[1], near[2]]) for d in (0.12, 0.06)]
+    candidates.append(near)  # none nearer the body reachable: the lift still goes first
     for tip in candidates:
         T = body.palm_for_tip(R, tip)
         q = body.solve(T)
@@ -68,6 +69,13 @@ async def stage(body: Body, grip: Grip) -> str:
             # target height"), then the arm unfolds at that height, close to the body
             lift = {n: float(v) for n, v, pr in zip(body.names, q[1:], body.kin.prismatic[1:]) if pr}
             if lift:
+                # the folded hand rises to 5 cm over the staged palm's height before it unfolds:
+                # raised only to the staging lift, the HSR's hand (beside the body, 0.7 m up)
+                # swept into the front edge of a 0.79 m table from below (place seed 223)
+                rise = float(T[2, 3] - body.ee()[2, 3]) + 0.05
+                upper = body.kin.limits[1]
+                now = dict(zip(body.names, body.q()[1:]))
+                lift = {n: float(min(max(v, now[n] + rise), upper[1 + body.names.index(n)])) for n, v in lift.items()}
                 r = await body.joints(lift)
                 if r != "done":
                     return r
