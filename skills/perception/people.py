@@ -44,6 +44,7 @@ from skills.perception.colours import colour_name
 from skills.perception.models import Person
 
 HEAD_WIDTH = (0.11, 0.34)
+SMALL_HEAD_WIDTH = 0.08  # a round skin blob this wide is a head too (a child's, half under hair)
 LYING_HEAD_Z = 0.8
 CHILD_HEIGHT = 1.45
 DARK_LEVEL = 45
@@ -172,13 +173,17 @@ def find_heads(f: _Frame, min_pixels: int = 40) -> list[tuple[np.ndarray, float,
         rng = np.linalg.norm(pts - f.cam, axis=1)
         d = float(np.median(rng))
         width = w * d / f.fx
-        if not (HEAD_WIDTH[0] <= width <= HEAD_WIDTH[1]):
+        if not (SMALL_HEAD_WIDTH <= width <= HEAD_WIDTH[1]):
             continue
         # a bare forearm is as long as a head is wide, but thin: the blob's second principal
-        # extent (4 sigma) must be a head's, not an arm's
+        # extent (4 sigma) must be a head's, not an arm's. A child's head seen from the side
+        # (lying, hair over half of it) is narrower than that, but round, where an arm is long
         q = pts - pts.mean(axis=0)
         ev = np.linalg.eigvalsh(q.T @ q / max(len(q), 1))
-        if 4.0 * math.sqrt(max(ev[1], 0.0)) < 0.1:
+        second, first = 4.0 * math.sqrt(max(ev[1], 0.0)), 4.0 * math.sqrt(max(ev[2], 0.0))
+        if second < 0.1 and not (second >= 0.07 and first < 1.6 * second):
+            continue
+        if width < HEAD_WIDTH[0] and first >= 1.6 * second:
             continue
         r = width / 2
         rows = np.arange(y, min(y + int(w * 1.0) + 1, y + h))  # the round top: one width of rows
