@@ -167,7 +167,7 @@ def door_episode(kind: str, robot: str, seed: int) -> dict:
 
 def drawer_episode(kind: str, robot: str, seed: int) -> dict:
     """A cabinet drawer in the lab (seeded: which drawer, the start 0.5-1.2 m before the cabinet,
-    +-0.4 m sideways, +-30 deg): open_drawer; success: that drawer out more than 20 cm (truth).
+    +-0.4 m sideways, +-30 deg): open_drawer; success: that drawer out more than 20 cm (truth) and the skill said so.
     The MSR-1's arm does not reach the bottom drawer's handle (0.2 m): it draws drawers 2-3."""
     from sim.backend import SimBackend
 
@@ -178,7 +178,7 @@ def drawer_episode(kind: str, robot: str, seed: int) -> dict:
     try:
         out, t, logs, _ = run_skill(b, "open_drawer", {"drawer": k}, {})
         opening = b.oracle.drawer_opening(f"drawer cabinet/drawer_{k}")
-        ok = opening > 0.2
+        ok = opening > 0.2 and out == "succeeded"  # out by truth, and the skill knew it
         res = {"outcome": out, "success": bool(ok), "time": t, "drawer": k, "opening": round(opening, 3),
                "reason": "" if ok else (logs[-1] if logs else "")}
         if VERBOSE:
@@ -190,7 +190,7 @@ def drawer_episode(kind: str, robot: str, seed: int) -> dict:
 
 def fridge_episode(kind: str, robot: str, seed: int) -> dict:
     """The lab's refrigerator from a seeded start (0.5-1.1 m before it, +-0.4 m sideways, +-30 deg):
-    open_fridge; success: its door open more than 60 degrees (truth)."""
+    open_fridge; success: its door open more than 60 degrees (truth) and the skill said so."""
     from sim.backend import SimBackend
 
     rng = np.random.default_rng([seed, 13])
@@ -199,7 +199,7 @@ def fridge_episode(kind: str, robot: str, seed: int) -> dict:
     try:
         out, t, logs, _ = run_skill(b, "open_fridge", {}, {})
         deg = math.degrees(b.oracle.fridge_angle("refrigerator"))
-        ok = deg > 60.0
+        ok = deg > 60.0 and out == "succeeded"  # open by truth, and the skill knew it
         res = {"outcome": out, "success": bool(ok), "time": t, "door_deg": round(deg, 1),
                "reason": "" if ok else (logs[-1] if logs else "")}
         if VERBOSE:
