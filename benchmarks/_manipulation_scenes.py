@@ -136,6 +136,15 @@ def look(b, point):  # type: ignore[no-untyped-def]
         from skills.manipulation.body import Body
         from skills.manipulation.sensing import wrist_view
 
+        # no head: turn the base to face the spot first (the wrist camera's reach is narrow)
+        pose = r.base.pose
+        turn = math.remainder(math.atan2(point[1] - pose.y, point[0] - pose.x) - pose.yaw, 2 * math.pi)
+        if abs(turn) > 0.05:
+            h = r.base.go_rel(0.0, 0.0, turn)
+            for _ in range(200):
+                if h.done:
+                    break
+                b.step(0.05)
         h = r.arm.move_to_neutral()
         while not h.done:
             b.step(0.05)
