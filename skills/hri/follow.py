@@ -8,8 +8,8 @@ the paper); a robot without a head faces them with the base. The base drives, wi
 and its obstacle avoidance, to a point ``gap`` metres short of the person, re-targeted whenever
 they have moved on. The skill ends:
 
-- ``succeeded`` when the person has stood still for ``arrive_still`` seconds with the robot
-  behind them (they reached where they were going);
+- ``succeeded`` when the person, in view, has stood still for ``arrive_still`` seconds with the
+  robot behind them (they reached where they were going; a person out of view is not "still");
 - ``lost`` when nobody matching the track was seen for ``lost_after`` seconds (the machine says
   so and searches);
 - ``not_found`` when there is nobody to follow at the start.
@@ -145,7 +145,8 @@ class FollowPerson(Skill):
             return LOST
         dist = self._drive()
         self.write("follow.distance", round(dist, 2))
-        if now - self._anchor_t > self.params.arrive_still and dist < self.params.gap + 0.8:
+        seen_now = now - self._seen_at <= 2 * self.params.period + 0.1  # still for real, not just out of view
+        if seen_now and now - self._anchor_t > self.params.arrive_still and dist < self.params.gap + 0.8:
             self._stop_nav()
             return SUCCEEDED
         if now - self._t0 > self.params.timeout:
