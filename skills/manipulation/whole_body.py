@@ -408,6 +408,7 @@ async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float
 class FridgeParams(_P):
     location: str = Field("refrigerator", description="the refrigerator's location in the world (its annotation gives the hinge side)")
     arc_deg: float = Field(72.0, ge=20.0, le=110.0, description="how far the whole body turns about the hinge holding the handle")
+    attempts: int = Field(2, ge=1, le=4, description="grasps of the handle when it slips out as the door starts to move")
 
 
 class OpenFridge(ManipulationSkill):
@@ -435,49 +436,55 @@ class OpenFridge(ManipulationSkill):
             frame = fridge_frame(self.ctx.world_path, self.params.location)
         except KeyError as exc:
             return self.fail(FAILED, str(exc.args[0]))
-        body = self.body()
         robot = self.ctx.robot
-        err = await go_to_location(self, body, self.params.location)
-        if err is not None:
-            return self.fail("not_reachable", err)
-        await aim(self, np.array([*frame.front, 0.95]), body)
-        await self.sleep(0.2)
-        got = find_fridge_handle(robot.camera.capture(), frame)
-        if got is None:
-            return self.fail("not_found", f"no handle seen on the {frame.name}'s door")
-        h, plane = got
-        # the hinge one door thickness behind the *measured* front
-        hinge = frame.hinge + plane * frame.normal
-        self.ctx.log(f"open_fridge: handle at {np.round(h, 3).tolist()}, front {plane * 100:+.0f} cm off the map's")
-        yaw = math.atan2(-frame.normal[1], -frame.normal[0])
-        R = rz(yaw) @ R_HORIZONTAL  # fingers either side of the upright bar
-        err = await grasp_bar(self, body, h, yaw, R, (0.0, 1.0, 0.0), "door", FRIDGE_BACK_OFF)
-        if err is not None:
-            outcome, _, msg = err.partition(": ")
-            await stow(self, body)
-            return self.fail(outcome, msg)
-        body.freeze()
-        b0 = body.base_pose()
-        sign = frame.opening_sign()
-        arc = math.radians(self.params.arc_deg)
-        n = max(2, int(self.params.arc_deg / 2))
-        poses = [about_hinge(hinge, b0, sign * arc * k / n) for k in range(n + 1)]
-        # the seal's pull is felt at the start; a door that does not follow pulls the arm apart
-        body.zero_ft()
-        r = await track_odom(body, poses, 0.3, guard=lambda: force_n(body) > 70.0 or not holding_something(body))
-        still = holding_something(body)
-        self.ctx.log(f"open_fridge: arc about the hinge ended ({r}), {'holding' if still else 'the hand let go'}")
-        await body.open_hand()
-        await leave(self, body, 0.2)
-        ang = await look_at_leaf(self, body, frame, hinge, None)
-        self.write("fridge.angle", float(ang) if ang is not None else 0.0)
-        self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
-        if ang is None or ang < math.radians(20):
-            return self.fail("door_stuck", f"the {frame.name}'s door did not follow the hand ({r})")
-        if ang < arc - math.radians(20):
-            return self.fail("grasp_failed", f"the handle left the hand at {math.degrees(ang):.0f} of {self.params.arc_deg:.0f} deg "
-                                             f"({'let go' if not still else r})")
-        return SUCCEEDED
+        for attempt in range(self.params.attempts):
+            self._body = Body(self)  # a fresh frame each attempt: the last one froze its own
+            body = self.body()
+            err = await go_to_location(self, body, self.params.location)
+            if err is not None:
+                return self.fail("not_reachable", err)
+            await aim(self, np.array([*frame.front, 0.95]), body)
+            await self.sleep(0.2)
+            got = find_fridge_handle(robot.camera.capture(), frame)
+            if got is None:
+                return self.fail("not_found", f"no handle seen on the {frame.name}'s door")
+            h, plane = got
+            # the hinge one door thickness behind the *measured* front
+            hinge = frame.hinge + plane * frame.normal
+            self.ctx.log(f"open_fridge: handle at {np.round(h, 3).tolist()}, front {plane * 100:+.0f} cm off the map's")
+            yaw = math.atan2(-frame.normal[1], -frame.normal[0])
+            R = rz(yaw) @ R_HORIZONTAL  # fingers either side of the upright bar
+            err = await grasp_bar(self, body, h, yaw, R, (0.0, 1.0, 0.0), "door", FRIDGE_BACK_OFF)
+            if err is not None:
+                outcome, _, msg = err.partition(": ")
+                await stow(self, body)
+                return self.fail(outcome, msg)
+            body.freeze()
+            b0 = body.base_pose()
+            sign = frame.opening_sign()
+            arc = math.radians(self.params.arc_deg)
+            n = max(2, int(self.params.arc_deg / 2))
+            poses = [about_hinge(hinge, b0, sign * arc * k / n) for k in range(n + 1)]
+            # the seal's pull is felt at the start; a door that does not follow pulls the arm apart
+            body.zero_ft()
+            r = await track_odom(body, poses, 0.3, guard=lambda bd=body: force_n(bd) > 70.0 or not holding_something(bd))
+            still = holding_something(body)
+            self.ctx.log(f"open_fridge: arc about the hinge ended ({r}), {'holding' if still else 'the hand let go'}")
+            await body.open_hand()
+            await leave(self, body, 0.2)
+            ang = await look_at_leaf(self, body, frame, hinge, None)
+            self.write("fridge.angle", float(ang) if ang is not None else 0.0)
+            self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
+            if (ang is None or ang < math.radians(20)) and not still and attempt + 1 < self.params.attempts:
+                self.ctx.log(f"open_fridge: attempt {attempt + 1}: the handle slipped out at the start; again")
+                continue
+            if ang is None or ang < math.radians(20):
+                return self.fail("door_stuck", f"the {frame.name}'s door did not follow the hand ({r})")
+            if ang < arc - math.radians(20):
+                return self.fail("grasp_failed", f"the handle left the hand at {math.degrees(ang):.0f} of {self.params.arc_deg:.0f} deg "
+                                                 f"({'let go' if not still else r})")
+            return SUCCEEDED
+        return self.fail(FAILED, "no attempt left")
 
 
 async def push_leaf_shut(sk, body: Body, frame, axis: np.ndarray, ang: float, via: list[Pose2D] | None = None) -> str:  # type: ignore[no-untyped-def]
