@@ -292,7 +292,11 @@ class PeopleDetector:
             # part touching the head is taken where it lies inside the (thin) lying envelope, and
             # what touches that is grown from as before (the trousers, the legs)
             near = {b for a in (seeds | keep) for b in nbrs.get(a, ())} | seeds
-            partial = [b for b in near if b not in keep and total[b] >= 8 and within[b] >= 0.25 * total[b]]
+            # ... but not a headboard or a wall: those rise above a lying body
+            above = np.bincount(labels.ravel(), weights=((f.xyz[..., 2] > centre[2] + 0.2) & f.valid).ravel().astype(float),
+                                minlength=n)
+            partial = [b for b in near if b not in keep and total[b] >= 8 and within[b] >= 0.25 * total[b]
+                       and above[b] < 0.05 * total[b]]
             if partial:
                 mask |= np.isin(labels, partial) & inside
                 keep.update(partial)
@@ -414,9 +418,15 @@ class PeopleDetector:
             pose = "lying"
             q = rel[:, :2]
             far = q[horiz > 2 * r]
-            if len(far) >= 20:  # the body's long axis (PCA), pointing from the head to the body
-                _, _, vt = np.linalg.svd(far - far.mean(axis=0), full_matrices=False)
-                axis = vt[0] if np.dot(vt[0], far.mean(axis=0)) > 0 else -vt[0]
+            if len(far) >= 20:
+                # the body's long axis (PCA), pointing from the head to the body; when the body's
+                # points spread across as much as along (a headboard grown with the head, on both
+                # sides of it), the way to their centre: the body lies on one side only
+                mean = far.mean(axis=0)
+                _, sv, vt = np.linalg.svd(far - mean, full_matrices=False)
+                axis = vt[0] if np.dot(vt[0], mean) > 0 else -vt[0]
+                if sv[0] < 2.0 * sv[1] or abs(np.dot(axis, mean)) < 0.5 * np.linalg.norm(mean):
+                    axis = mean
             else:
                 axis = far.mean(axis=0) if len(far) else -forward[:2]
             axis = axis / max(np.linalg.norm(axis), 1e-6)
