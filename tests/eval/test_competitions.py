@@ -135,8 +135,6 @@ def at(data: dict, piece: str, dx: float = 0.0, z: float | None = None) -> tuple
 @pytest.mark.parametrize("name", ["storing_groceries", "tidy_up_here", "clean_the_table", "bring_me"])
 def test_an_untouched_setup_scores_nothing_and_the_stager_fits(name: str) -> None:
     st, setup = stage(name, WORLD, seed=4)
-    if name == "bring_me":
-        pytest.skip("the sheet reads the people agents (covered by the sim run)")
     sheet = COMPETITIONS[name].score(FakeTruth(st.data), setup)
     assert sheet and all(set(i) == {"what", "expected", "observed", "ok", "points", "max"} for i in sheet)
     assert sum(i["points"] for i in sheet if "next to" not in i["what"]) == 0
