@@ -532,7 +532,7 @@ class PeopleDetector:
             if level.sum() >= 8:
                 reach = float(np.percentile(s_lat[level], 95))
                 feats[f"{word}_reach"] = reach
-                if reach > 0.5 * k:
+                if reach > 0.42 * k:  # an arm held out level reaches past 0.5 of the body scale; hanging or bent ones under 0.35
                     return f"pointing_{word}"
         return "none"
 
