@@ -439,7 +439,7 @@ def speed(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
         return round(statistics.median(v), 2) if v else None
 
     rows = [
-        {"metric": "per-object cloud + pose (ms), ours: crop RANSAC + kd-tree clusters + PCA", "value": med(ours_pca),
+        {"metric": "per-object cloud + pose (ms), ours: crop, support plane, kNN clusters (organised grid), PCA", "value": med(ours_pca),
          "p90": round(_pct(ours_pca, 90), 2), "n": len(ours_pca), "target": TARGETS["object_ms"],
          "ok": bool(ours_pca) and statistics.median(ours_pca) <= TARGETS["object_ms"]},
         {"metric": "per-object cloud + pose (ms), ours: tracked planes + PCA", "value": med(ours_tracked), "p90": round(_pct(ours_tracked, 90), 2)},
