@@ -80,6 +80,9 @@ def scene(motion: str, robot: str, seed: int, out_dir: Path | None = None) -> Sc
                           "size": [depth, width, round(h, 3)],
                           "approach": [round(float(ap[0]), 3), round(float(ap[1]), 3), round(yaw + 180.0, 1)]})
         at = [float(rng.uniform(0.08, 0.2)), float(rng.uniform(-0.3, 0.3))]
+        # the whole object on the top, whatever its yaw (a 20 cm knife near the edge did not fit)
+        r = float(max(model.size[0], model.size[1])) / 2 + 0.015
+        at = [min(at[0], depth / 2 - r), max(-(width / 2 - r), min(width / 2 - r, at[1]))]
         placements.append({"object": name, "location": "table", "at": [round(v, 3) for v in at], "jitter": 0.0})
         spot = np.array([tx, ty]) + at[0] * fwd + at[1] * left
         front = np.array([tx, ty]) + (depth / 2) * fwd
