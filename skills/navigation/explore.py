@@ -159,6 +159,11 @@ SCAN_EVERY = 2
 speed, plenty for ICP, and half the mapping cost)."""
 
 
+TURN_COST = 0.4
+"""Metres of path a radian of turning is worth when choosing the next frontier (the base turns at
+about 0.8 rad/s and drives at about 0.3 m/s): fewer about-turns between frontiers left and right."""
+
+
 def _working_grid(mapper: LogOddsMapper, here: tuple[float, float, float], margin: float = 1.5) -> OccupancyGrid:
     """The mapper's grid cut to the box of the laser's hits and the robot, plus ``margin`` m."""
     grid = mapper.grid()
@@ -223,7 +228,8 @@ def _lidar_mount(robot) -> tuple[float, float, float]:  # type: ignore[no-untype
 
 def _nearest_frontier(grid: OccupancyGrid, planner: NavPlanner, here, failed,
                       hit_box: list[float] | None = None) -> tuple[float, float] | None:
-    """The traversable cell nearest (by geodesic distance) to the robot that sees unknown space.
+    """The traversable cell nearest (by geodesic distance, plus :data:`TURN_COST` per radian of
+    turning from the robot's heading) to the robot that sees unknown space.
 
     Only frontiers inside the box of everything the laser has hit count: beyond an open front
     door the beams return nothing, and exploring that is a walk into the void."""
@@ -260,10 +266,16 @@ def _nearest_frontier(grid: OccupancyGrid, planner: NavPlanner, here, failed,
     for fx, fy in failed:
         fr, fc = grid.world_to_cell(fx, fy)
         dist[max(fr - 7, 0) : max(fr + 8, 0), max(fc - 7, 0) : max(fc + 8, 0)] = np.inf
-    if not np.isfinite(dist).any():
+    rr, cc = np.nonzero(np.isfinite(dist))
+    if rr.size == 0:
         return None
-    r, c = np.unravel_index(int(np.argmin(dist)), dist.shape)
-    return grid.cell_to_world(int(r), int(c))
+    cost = dist[rr, cc] * grid.resolution
+    if len(here) > 2:  # turning costs time too: the frontier ahead before the one behind
+        x, y = grid.cell_to_world(rr, cc)
+        turn = np.abs(np.remainder(np.arctan2(y - here[1], x - here[0]) - here[2] + np.pi, 2 * np.pi) - np.pi)
+        cost = cost + TURN_COST * turn
+    k = int(np.argmin(cost))
+    return grid.cell_to_world(int(rr[k]), int(cc[k]))
 
 
 def _nearest_flat(ga, trav: np.ndarray, r0: int, c0: int) -> int:
