@@ -2,7 +2,8 @@
 
 The robot tracks one person with its own camera: every ``period`` seconds it captures, detects
 the people in view (perception's detector, posed by the localiser's belief) and keeps the one
-nearest to where the track predicts (gated), so a second person passing by does not take over.
+nearest to where the track predicts (gated, and with the appearance signature of the person
+followed), so a second person passing by or sitting near does not take over.
 The head keeps the tracked person in view while the base drives (per-body-part concurrency, as in
 the paper); a robot without a head faces them with the base. The base drives, with the planner
 and its obstacle avoidance, to a point ``gap`` metres short of the person, re-targeted whenever
@@ -28,6 +29,7 @@ from engine.skill import HALTED, RUNNING, SUCCEEDED, Skill
 
 LOST = "lost"
 NOT_FOUND = "not_found"
+SAME_PERSON = 0.35  # appearance signature distance under which a sighting is the person followed (reid's threshold)
 
 
 class FollowParams(BaseModel):
@@ -80,6 +82,13 @@ class FollowPerson(Skill):
             rp = self.ctx.robot.base.pose
             best = min(people, key=lambda p: math.hypot(p.position[0] - rp.x, p.position[1] - rp.y))
         else:
+            sig = list(getattr(self._person, "signature", None) or [])
+            if sig:  # not someone who looks different (a person sitting nearby when the one followed left view)
+                from skills.perception.reid import signature_distance
+
+                people = [p for p in people if not p.signature or signature_distance(sig, p.signature) <= SAME_PERSON]
+                if not people:
+                    return
             best = min(people, key=lambda p: math.hypot(p.position[0] - self._track[0], p.position[1] - self._track[1]))
             # the gate widens with the time since the last sighting (a person walks up to ~1 m/s)
             gate = self.params.gate + 1.0 * (self.ctx.clock.now() - self._seen_at)
