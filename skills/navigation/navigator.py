@@ -39,6 +39,8 @@ class _Done:
 _DONE = _Done()
 REJOIN_DISTANCE = 0.10
 """Off the goal by more than this after the final servo (by the estimate): plan and follow again."""
+DOOR_WATCH_RANGE = 2.5
+"""Metres: doors farther than this from the robot are not re-judged while driving (plan time still looks)."""
 OUTCOMES = ("succeeded", "no_valid_path", "goal_occupied", "timeout", "localisation_lost", "blocked")
 
 
@@ -200,10 +202,17 @@ class Navigator:
         layer = getattr(self.planner, "layer", None)
         if layer is None or self.path is None or not hasattr(layer, "observe"):
             return None
+        # only doors within the obstacle range (costmap_2d's obstacle_range, 2.5 m): seen from
+        # farther, at a slant, an open leaf can pass for a shut one
+        near = [st.door for st in layer.doors.values()
+                if math.hypot((st.door.start[0] + st.door.end[0]) / 2 - pose[0],
+                              (st.door.start[1] + st.door.end[1]) / 2 - pose[1]) <= DOOR_WATCH_RANGE]
+        if not near:
+            return None
         before = layer.version
         m = np.asarray(scan.pose, dtype=float)
         layer.observe(scan.ranges, scan.angles, (float(m[0, 3]), float(m[1, 3]), math.atan2(m[1, 0], m[0, 0])),
-                      range_max=float(scan.range_max), stamp=now)
+                      range_max=DOOR_WATCH_RANGE + 1.0, stamp=now)
         if layer.version == before:
             return None
         mask = layer.blocked_mask()
