@@ -428,7 +428,9 @@ class PeopleDetector:
                 if sv[0] < 2.0 * sv[1] or abs(np.dot(axis, mean)) < 0.5 * np.linalg.norm(mean):
                     axis = mean
             else:
-                axis = far.mean(axis=0) if len(far) else -forward[:2]
+                # too little of the body: the head says it. Lying, the face looks up and the hair
+                # is on the crown, so skin-minus-hair (``forward``, with the neck) points to the feet
+                axis = forward[:2] if face_seen else (far.mean(axis=0) if len(far) else -forward[:2])
             axis = axis / max(np.linalg.norm(axis), 1e-6)
             proj = q @ axis
             length = float(proj.max() + r) if len(proj) else 0.0
