@@ -48,7 +48,13 @@ def project(points_cam: np.ndarray, K: CameraIntrinsics) -> np.ndarray:
 
 
 def transform(points: np.ndarray, T: np.ndarray) -> np.ndarray:
-    """Apply a 4x4 rigid transform to N x 3 points."""
+    """Apply a 4x4 rigid transform to N x 3 points.
+
+    A crop's few thousand points go through ``einsum`` (one thread): a threaded BLAS product on
+    them waits for helper threads, which on a busy machine costs several times the work itself.
+    """
+    if len(points) < 50000:
+        return np.einsum("nj,ij->ni", points, T[:3, :3]) + T[:3, 3]
     return points @ T[:3, :3].T + T[:3, 3]
 
 

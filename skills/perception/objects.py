@@ -94,7 +94,10 @@ def _tracked_support(pm: np.ndarray, tracker: PlaneTracker, threshold: float) ->
         if np.any(lo > c_hi) or np.any(hi < c_lo):
             continue  # a plane elsewhere in the room: nothing of this crop is on it
         inside = np.all((pm >= lo) & (pm <= hi), axis=1)
-        on = inside & (np.abs(pm @ t.normal + t.d) < threshold)
+        # elementwise, not a BLAS matrix-vector product: a threaded gemv on a few thousand points
+        # waits for its helper threads, which costs more than it saves on a busy machine
+        nx, ny, nz = t.normal
+        on = inside & (np.abs(pm[:, 0] * nx + pm[:, 1] * ny + pm[:, 2] * nz + t.d) < threshold)
         keep &= ~on
         if t.kind == "horizontal" and inside.any():
             heights.append(float(-t.d / t.normal[2]))
@@ -205,7 +208,7 @@ def fit_model(points: np.ndarray, cam_origin: np.ndarray, cls: ObjectClass, supp
         b = np.array([-a[1], a[0]])
         t2 = np.zeros(2)
         for ax, lo, hi in ((a, lo_m[0], hi_m[0]), (b, lo_m[1], hi_m[1])):
-            s_pts = points[:, :2] @ ax
+            s_pts = points[:, 0] * ax[0] + points[:, 1] * ax[1]
             if (cam_origin[:2] - c[:2]) @ ax > 0:
                 t2 += ax * (s_pts.max() - hi)
             else:
@@ -214,8 +217,8 @@ def fit_model(points: np.ndarray, cam_origin: np.ndarray, cls: ObjectClass, supp
         for _ in range(iterations):
             cth, sth = math.cos(th), math.sin(th)
             R = np.array([[cth, -sth, 0.0], [sth, cth, 0.0], [0.0, 0.0, 1.0]])
-            wp = mp @ R.T + t
-            wn = mn @ R.T
+            wp = np.einsum("nj,ij->ni", mp, R) + t  # one thread (see cloud.transform)
+            wn = np.einsum("nj,ij->ni", mn, R)
             vis = np.einsum("ij,ij->i", wn, cam_origin - wp) > 0
             tree = cKDTree(wp[vis])
             d, j = tree.query(points, distance_upper_bound=max_distance)

@@ -25,13 +25,13 @@ class PCAPose:
 def pca(points: np.ndarray) -> PCAPose:
     c = points.mean(axis=0)
     q = points - c
-    cov = q.T @ q / max(1, len(points) - 1)
+    cov = np.einsum("ni,nj->ij", q, q) / max(1, len(points) - 1)  # one thread (see cloud.transform)
     w, v = np.linalg.eigh(cov)
     order = np.argsort(w)[::-1]
     w, v = w[order], v[:, order]
     if np.linalg.det(v) < 0:
         v[:, 2] *= -1
-    proj = q @ v
+    proj = np.einsum("ni,ij->nj", q, v)
     ext = proj.max(axis=0) - proj.min(axis=0) if len(points) else np.zeros(3)
     return PCAPose(c, v.T.copy(), w, ext)
 
@@ -39,7 +39,7 @@ def pca(points: np.ndarray) -> PCAPose:
 def horizontal_yaw(points: np.ndarray) -> tuple[float, float]:
     """(yaw of the longest horizontal axis in [-pi/2, pi/2), elongation = sqrt(l1/l2) of the xy spread)."""
     xy = points[:, :2] - points[:, :2].mean(axis=0)
-    cov = xy.T @ xy / max(1, len(xy) - 1)
+    cov = np.einsum("ni,nj->ij", xy, xy) / max(1, len(xy) - 1)
     w, v = np.linalg.eigh(cov)
     a = v[:, 1]
     yaw = fold_yaw(math.atan2(a[1], a[0]))
@@ -62,7 +62,7 @@ def kabsch(a: np.ndarray, b: np.ndarray, planar: bool = False) -> tuple[np.ndarr
     ca, cb = a.mean(axis=0), b.mean(axis=0)
     A, B = a - ca, b - cb
     if planar:
-        H = A[:, :2].T @ B[:, :2]
+        H = np.einsum("ni,nj->ij", A[:, :2], B[:, :2])  # one thread (see cloud.transform)
         th = math.atan2(H[0, 1] - H[1, 0], H[0, 0] + H[1, 1])
         c, s = math.cos(th), math.sin(th)
         R = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
