@@ -63,11 +63,11 @@ def measure_object(image: Any, hint: np.ndarray, radius: float = 0.11, viewer: n
     P = cloud(image, hint, radius + 0.35)
     if len(P) < 50:
         return None
-    # the support: the densest level at most 30 cm under the hint (an object's middle is never
+    # the support: the densest level at most 25 cm under the hint (an object's middle is never
     # higher above its support); a wrist camera looking down past a low table's front sees more
     # floor than table top, and the densest level overall would be the floor
     Q = P[np.hypot(P[:, 0] - hint[0], P[:, 1] - hint[1]) < radius + 0.35]
-    plane = support_height(Q[Q[:, 2] > hint[2] - 0.3], hint[2] + 0.005) if hint[2] > 0.3 else None
+    plane = support_height(Q[Q[:, 2] > hint[2] - 0.25], hint[2] + 0.005)
     if plane is None:
         plane = support_height(Q, hint[2] + 0.005)
     if plane is None:
