@@ -8,7 +8,11 @@ one, an outcome that is also an outcome of the machine ends the machine with it;
 unmapped outcome is refused when the machine is built.
 
 Ticking. On entry the machine clears its scope, writes its ``defaults``, runs its
-``on_entry`` actions and enters ``initial``. Each tick it ticks the current state; when the state
+``on_entry`` actions and enters ``initial``. Inputs are bound before outputs are initialised: an
+output whose port reaches the same parent key as an input (an include's ``with: {object: $found}``
+beside ``remap: {it: found}``) keeps the input's value instead of being reset to its default,
+which would erase the input before the machine could read it; only when that key holds nothing
+yet is the output's default written. Each tick it ticks the current state; when the state
 ends, its ``on_exit`` actions run, the transition is taken and the next state's ``on_entry`` actions
 run, and the next state is ticked *in the same tick* (run to completion, as SMACH does), until a
 state returns RUNNING, the machine reaches one of its outcomes, or ``max_steps`` transitions
@@ -103,7 +107,7 @@ class StateMachine(Node):
 
     __slots__ = (
         "states", "initial", "inputs", "outputs", "remap", "types", "defaults", "on_entry", "on_exit",
-        "max_steps", "_slots", "_cur", "scope", "_init_slot", "_in_state",
+        "max_steps", "_slots", "_cur", "scope", "_init_slot", "_in_state", "_bound",
     )
     kind = "machine"
 
@@ -181,6 +185,9 @@ class StateMachine(Node):
             raise HomebotError(f"machine {name!r}: remap of {sorted(bad)}, which are not inputs or outputs", hint="declare them as ports")
         self.types = dict(types or {})
         self.defaults = dict(defaults or {})
+        # outputs whose parent key is also an input's: their default must not overwrite the input
+        input_keys = {self.remap.get(k, k) for k in self.inputs}
+        self._bound = frozenset(k for k in self.outputs if k in self.defaults and self.remap.get(k, k) in input_keys)
         self.on_entry = tuple(on_entry)
         self.on_exit = tuple(on_exit)
         self.max_steps = max_steps if max_steps is not None else len(self.states)
@@ -231,7 +238,10 @@ class StateMachine(Node):
     def _enter(self) -> None:
         scope = self.scope
         scope.clear_local()  # type: ignore[union-attr]
+        bound = self._bound
         for k, v in self.defaults.items():
+            if bound and k in bound and k in scope:  # type: ignore[operator]
+                continue  # the key is also an input's, already bound: it keeps the input's value
             scope.set(k, v)  # type: ignore[union-attr]
         if self.on_entry:
             self._act(self.on_entry)

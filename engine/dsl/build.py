@@ -11,7 +11,9 @@ fall through to enclosing scopes, writes stay in the scope unless the key is a p
   ``inputs`` and ``outputs``, remapped by the including state's ``remap``. An input with a default
   that the includer does not remap is a local key holding that default (so a default never
   overwrites the caller's value); ``blackboard:`` keys are local, with their defaults written
-  on each entry.
+  on each entry. An output's default is written on each entry too, except onto a key that an
+  input also reads (``with: {object: $found}`` beside ``remap: {it: found}``): inputs are bound
+  first and keep their value (:class:`engine.fsm.StateMachine`).
 * An **inline** ``machine:`` shares its file's keys: every key of the file's scope that it does
   not declare itself is a port with the identity remap, so its writes reach the file's scope.
 * ``retry: {attempts: N}`` is the runtime's ``Retry(retries=N-1)``: attempts count every run.
