@@ -1,9 +1,9 @@
 """The localisation map of ``homebot map build``: surfaces where the laser measured them.
 
-A 5 cm occupancy grid puts a wall that lies on a cell boundary into whichever cell the noise
-and the drift pushed it (here both), and a likelihood field on it peaks at cell centres 2.5 cm
-off the wall, the same for every beam; the fine map of mean hit points keeps the wall where it
-was measured, and the filter's likelihood peaks at the true pose."""
+A 5 cm occupancy grid puts a wall near a cell boundary into the cell(s) its noisy hits fell in,
+and a likelihood field on it peaks at cell centres up to 2.5 cm off the wall, the same for
+every beam; the fine map of mean hit points keeps the wall where it was measured, and the
+filter's likelihood peaks within half a centimetre of the true pose."""
 
 from __future__ import annotations
 
@@ -11,7 +11,12 @@ import math
 
 import numpy as np
 
-from robots.localisation.maps import load_localisation_map, localisation_map_path, save_localisation_map, save_map
+from robots.localisation.maps import (
+    load_localisation_map,
+    localisation_map_path,
+    save_localisation_map,
+    save_map,
+)
 from robots.localisation.mcl import MonteCarloLocalizer
 from skills.navigation.explore import crop_to_known
 from skills.navigation.grid import OCCUPIED
