@@ -648,7 +648,8 @@ class CloseDoor(ManipulationSkill):
     """Shut a hinged door from the room it opens into (where ``open_door`` leaves the robot):
     measure the leaf's angle in depth, get round its free edge to its room side, and push it
     shut by turning the whole robot about the hinge with the closed hand on the leaf; the latch
-    catches when it is closed. Shut when the camera sees no leaf off the doorway's plane."""
+    catches when it is closed. Shut only when the camera sees no leaf off the doorway's plane and
+    the lidar sees the leaf across the doorway's line (``doorway_seen``); else ``door_stuck``."""
 
     name = "close_door"
     Params = CloseDoorParams
@@ -701,4 +702,45 @@ class CloseDoor(ManipulationSkill):
         side = np.array([-u[1], u[0]]) * sign  # the leaf's room-side face normal
         w1 = beyond + 0.1 * side
         via = [Pose2D(float(w1[0]), float(w1[1]), b.yaw)]
-        return await push_leaf_shut(self, body, frame, d.hinge, ang, via=via)
+        r = await push_leaf_shut(self, body, frame, d.hinge, ang, via=via)
+        if r != SUCCEEDED:
+            return r
+        # the depth look only says no leaf was seen off the doorway (it may be out of view, or the
+        # push met nothing): shut only when the laser sees the leaf across the doorway's line
+        state, why = await doorway_seen(self, body, d)
+        self.ctx.log(f"close_door: the lidar sees {d.name} {state} ({why})")
+        if state != "closed":
+            return self.fail("door_stuck", f"after the push the lidar does not see {d.name} shut: {state} ({why})")
+        return SUCCEEDED
+
+
+async def doorway_seen(sk, body: Body, d) -> tuple[str, str]:  # type: ignore[no-untyped-def]
+    """``open`` / ``closed`` / ``unknown`` for the doorway ``d`` (a :class:`doors.DoorFrame`) from
+    lidar scans, by the navigation door layer's test (:class:`skills.navigation.doors.DoorLayer`:
+    beams ending on the doorway's line are the leaf, beams beyond it pass through; closed only
+    when the leaf accounts for the whole width). The base first turns to face the doorway's
+    centre so the line is in the laser's field; the reason gives the beam counts."""
+    from skills.manipulation.body import heading_to
+    from skills.navigation.doors import DoorEntry, DoorLayer
+
+    robot = sk.ctx.robot
+    if not robot.has("lidar"):
+        return "unknown", "no lidar"
+    b = body.base_pose()
+    await body.base_to(Pose2D(b.x, b.y, heading_to(b, d.centre)), timeout=10.0)
+    await sk.sleep(0.3)
+    free = d.hinge + d.width * d.along
+    entry = DoorEntry(name=d.name, between=(d.room, d.room), start=(float(d.hinge[0]), float(d.hinge[1])),
+                      end=(float(free[0]), float(free[1])))
+    layer = DoorLayer(None, [entry])
+    st = layer.doors[d.name]
+    for _ in range(3):  # a few scans: the state settles only on informative ones
+        s = robot.lidar.scan()
+        r = np.asarray(s.ranges, float)
+        a = s.angle_min + np.arange(len(r)) * s.angle_increment
+        m = np.asarray(s.pose, float)
+        layer.observe(r, a, (float(m[0, 3]), float(m[1, 3]), math.atan2(m[1, 0], m[0, 0])), range_max=float(s.range_max))
+        if st.state != "unknown":
+            break
+        await sk.sleep(0.2)
+    return st.state, f"{st.blocked} beams end on the leaf's line, {st.through} pass through"

@@ -32,3 +32,24 @@ def test_hsr_shuts_the_open_lab_door_from_the_annex_and_it_latches() -> None:
         assert b.oracle.robot_pose().x > 4.2  # still in the annex
     finally:
         b.close()
+
+
+def test_hsr_close_door_never_says_shut_what_stays_open_bedroom_door_wedged() -> None:
+    """Issue 10 (eval seed 3, "close the bedroom door"): the referee opens the door wedged at
+    86 deg; the robot in the bedroom pushes, the leaf does not follow. The skill used to say
+    ``succeeded`` because the depth look did not see the leaf afterwards. Judged from truth: the
+    door is shut and the skill said so, or the skill did not say succeeded (and gave a reason)."""
+    b = SimBackend("hsr", world="apartment", seed=3, echo=None, people=False, start=(6.9, 2.7, 180.0))
+    try:
+        b.oracle.set_door("bedroom door", True)  # as the eval's referee stages it: wide open, wedged
+        out, _, logs = run_skill(b, "close_door", {"door": "bedroom door"}, {})
+        for _ in range(10):
+            b.step(0.05)
+        angle = abs(math.degrees(b.oracle.door_angles("bedroom door")[0]))
+        assert out in ("succeeded", "door_stuck", "not_found", "not_reachable", "failed"), logs
+        if out == "succeeded":
+            assert angle < 5.0, (angle, logs)
+        else:
+            assert any(out in line for line in logs), logs  # the failure says why
+    finally:
+        b.close()
