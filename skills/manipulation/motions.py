@@ -68,8 +68,9 @@ class Grip:
     base_advance: float = 0.0
     flip: bool = False
     width: float = 0.0
-    """For a hand from above, the object's width across the fingers: the hand opens only that
-    much plus a margin (the HSR's fingers swing down as they open wide, below the tip midpoint)."""
+    """For a flat thing from above (under 3 cm tall), its width across the fingers: the hand opens
+    only that much plus a margin (the HSR's fingers swing down as they open wide, below the tip
+    midpoint); 0 opens fully (round fruit measured narrow from one side met a finger on top)."""
 
 
 def grip_for(motion: str, obj: ObjectPose, yaw: float, p: MotionParams) -> Grip:
@@ -102,4 +103,4 @@ def grip_for(motion: str, obj: ObjectPose, yaw: float, p: MotionParams) -> Grip:
     if motion == "suction":
         return Grip(motion, R, np.array([c[0], c[1], support + height]), 0.08 * up, 0.08 * up, vertical=True)
     return Grip(motion, R, np.array([c[0], c[1], grip_z]), 0.12 * up, 0.08 * up, vertical=True,
-                width=float(min(obj.extent[0], obj.extent[1])) if obj.extent[1] > 0 else 0.0)
+                width=float(min(obj.extent[0], obj.extent[1])) if 0.0 < height < 0.03 and obj.extent[1] > 0 else 0.0)
