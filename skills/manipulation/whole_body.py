@@ -25,6 +25,7 @@ from engine.skill import FAILED, SUCCEEDED
 from robots.hal import Pose2D, normalize_angle
 from skills.manipulation.approach import plan_approach
 from skills.manipulation.body import R_HORIZONTAL, Body, rz, to_base
+from skills.manipulation.body import _inverse as _inverse_pose
 from skills.manipulation.drawers import (
     BACK_OFF,
     HANDLE_GAP,
@@ -506,6 +507,11 @@ async def push_leaf_shut(sk, body: Body, frame, axis: np.ndarray, ang: float, vi
         return sk.fail("not_reachable", "no base pose reaches the leaf's face")
     ahead = ang + math.radians(4.0)  # a little ahead of the leaf: the hand starts off its face
     start = about_hinge(axis, p0, sign * ahead)
+    # from the leaf's measurement on, one odometry-carried frame: the open leaf in the lidar's
+    # view can throw the localiser off mid-drive (bedroom door, eval seed 3: the estimate jumped
+    # 6 m while the base went round the leaf, so it never reached it)
+    if body.frozen is None:
+        body.freeze()
     for w in via or []:
         if await body.base_to(w, timeout=30.0) != "done":
             return sk.fail("not_reachable", "the base could not get round the open leaf")
@@ -526,7 +532,6 @@ async def push_leaf_shut(sk, body: Body, frame, axis: np.ndarray, ang: float, vi
     r, _ = await creep(body, (1.0, 0.0), 0.03, 0.35, guard=lambda: force_n(body) > 1.2)
     if r != "guard":
         sk.ctx.log(f"{sk.name}: the hand felt no leaf in reach; turning back about the hinge from here")
-    body.freeze()
     b_touch = body.base_pose()
     n = max(2, int(math.degrees(ang) / 2))
     total = ang + math.radians(2.0)
@@ -739,6 +744,8 @@ async def doorway_seen(sk, body: Body, d) -> tuple[str, str]:  # type: ignore[no
         r = np.asarray(s.ranges, float)
         a = s.angle_min + np.arange(len(r)) * s.angle_increment
         m = np.asarray(s.pose, float)
+        if body.frozen is not None:  # into the frame the motion was driven in
+            m = body.base_pose().compose(_inverse_pose(robot.base.pose)).matrix() @ m
         layer.observe(r, a, (float(m[0, 3]), float(m[1, 3]), math.atan2(m[1, 0], m[0, 0])), range_max=float(s.range_max))
         if st.state != "unknown":
             break
