@@ -84,9 +84,9 @@ class Oracle:
         t, e = self.robot_pose(), self._b.robot.base.pose
         return math.hypot(e.x - t.x, e.y - t.y), abs((e.yaw - t.yaw + math.pi) % (2 * math.pi) - math.pi)
 
-    def set_door(self, name: str, open: bool) -> None:  # noqa: A002
-        """Open (unlatched, wide) or close (latched) a hinged door of the world."""
-        self._b.set_door(name, open)
+    def set_door(self, name: str, open: bool, wedged: bool = True) -> None:  # noqa: A002
+        """Open (unlatched, wide; wedged unless ``wedged=False``) or close (latched) a hinged door."""
+        self._b.set_door(name, open, wedged)
 
     def occupancy_slice(self, origin: tuple[float, float], resolution: float, shape: tuple[int, int],
                         z: float | None = None) -> np.ndarray:
@@ -195,9 +195,11 @@ class SimBackend:
         for name in names:
             self.set_door(name, True)
 
-    def set_door(self, name: str, open: bool) -> None:  # noqa: A002 - reads as the door's state
+    def set_door(self, name: str, open: bool, wedged: bool = True) -> None:  # noqa: A002 - reads as the door's state
         """Swing a hinged door wide open (unlatched) or shut (latched): a stage hand's move, for
-        tests and acceptance runs (the robot has to open doors itself otherwise)."""
+        tests and acceptance runs (the robot has to open doors itself otherwise). An open door is
+        wedged (held, so a brush of the robot does not swing it into the doorway) unless
+        ``wedged=False``: then only its hinge friction holds it, as for a door a robot must close."""
         door = self.world.doors.get(name)
         if door is None:
             raise HomebotError(f"no hinged door {name!r} in world {self.spec.name!r}",
@@ -207,7 +209,8 @@ class SimBackend:
         # wedged there so a brush of the robot does not swing it into the doorway
         self.pc.resetJointState(door.body, door.hinge, min(1.5, 0.86 * upper) if open else 0.0, 0.0)
         door.latched = not open
-        self.pc.setJointMotorControl2(door.body, door.hinge, pb.VELOCITY_CONTROL, targetVelocity=0.0, force=5000.0)
+        force = door.friction if open and not wedged else 5000.0
+        self.pc.setJointMotorControl2(door.body, door.hinge, pb.VELOCITY_CONTROL, targetVelocity=0.0, force=force)
 
     def _localisation_map(self):  # type: ignore[no-untyped-def]
         """The occupancy grid the robot localises in, or None (dead reckoning) when there is none."""

@@ -125,6 +125,13 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
     # the robot's map is the unstaged world's (what the team mapped at set-up; staging moves things only)
     backend = SimBackend(robot=job["robot"], world=staged, seed=job["seed"], echo=None, open_doors=doors,
                          map=world_map_path(st.source))
+    # a door the command says to close stands open, held only by its hinge friction (wedged, no
+    # robot could shut it and the episode could never succeed)
+    for t in tasks:
+        if t.kind == "close_door":
+            name = str(t.args.get("door") or f"{t.args.get('to')} door")
+            if name in backend.world.doors:
+                backend.set_door(name, True, wedged=False)
     try:
         truth = Truth(backend, st.data)
         queue = TaskQueue(task_factory(default_tasks_dir()), tasks, policy="abort-rest", name="command")

@@ -157,3 +157,32 @@ def test_refrigerator_door_magnet_closes_it_near_shut_only(make_backend) -> None
     b.pc.resetJointState(f.body, f.joint, math.radians(40))
     settle(b, 1.5)
     assert b.oracle.fridge_angle("refrigerator") > math.radians(35)
+
+
+def _twist_shut(b, door, seconds: float) -> None:  # type: ignore[no-untyped-def]
+    """A torque about the hinge towards shut (what a hand pushing the leaf's face applies); the
+    hinge axis may point up or down, so the sense that opens it further is turned round."""
+    sign = 1.0
+    for i in range(int(seconds / 0.05)):
+        before = abs(b.oracle.door_angles(door.name)[0])
+        for _ in range(12):
+            b.pc.applyExternalTorque(door.body, door.hinge, (0.0, 0.0, sign * 20.0), pb.WORLD_FRAME)
+            b.pc.stepSimulation()
+        b.world.before_tick()
+        if i == 0 and abs(b.oracle.door_angles(door.name)[0]) > before + 1e-4:
+            sign = -sign
+
+
+def test_a_door_staged_open_for_closing_is_held_by_its_hinge_friction_only(make_backend) -> None:
+    """The referee opens a door a command says to close with ``wedged=False``: a push shuts it;
+    a door opened wedged (the GPSR arena's open doors) stays where it is (issue #11: no robot could
+    pass 'close the bedroom door' while the staged door was held at 5000 N)."""
+    b = make_backend("hsr")
+    door = b.world.doors["lab door"]
+    b.oracle.set_door("lab door", True)
+    a0 = abs(b.oracle.door_angles("lab door")[0])
+    _twist_shut(b, door, 0.5)
+    assert abs(abs(b.oracle.door_angles("lab door")[0]) - a0) < math.radians(1), "a wedged door must stay"
+    b.oracle.set_door("lab door", True, wedged=False)
+    _twist_shut(b, door, 0.5)
+    assert abs(b.oracle.door_angles("lab door")[0]) < a0 - math.radians(10), "a loose door swings back"
