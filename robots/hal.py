@@ -694,6 +694,9 @@ class Robot(Protocol):
     wrist_ft: ForceTorque
     speech: Speech
     imu: Imu
+    map_path: Any
+    """The map file the robot's localiser uses (the map server's map on a real robot), or None:
+    planners must plan on the map the robot localises in."""
 
     def has(self, part: str) -> bool: ...
 
@@ -711,6 +714,7 @@ class RobotBase:
 
     name: str = "robot"
     description: Any = None
+    map_path: Any = None
     missing_reasons: Mapping[str, str] = {}
 
     def __getattr__(self, attr: str) -> Any:

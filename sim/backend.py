@@ -159,6 +159,7 @@ class SimBackend:
         set_copy(self.pc, functools.partial(_world_copy, weakref.ref(self), str(description.urdf())))
         self._open_doors(open_doors)
         self.map_path = Path(map) if map is not None else world_map_path(self.world_path)
+        self.robot.map_path = self.map_path if self.map_path is not None and self.map_path.is_file() else None
         self.robot.use_map(self._localisation_map(), self._initial_pose(initial_pose, (sx, sy, syaw)))
         self.oracle = Oracle(self)
         from sim.oracle_skills import register

@@ -5,7 +5,7 @@ tick plans, every tick reads the robot's pose estimate (from the robot's own loc
 service, which runs across tasks), follows the path and commands the base; halting stops the
 base. ``localise`` asks the robot's localiser for a global localisation (the pose is unknown) and
 turns on the spot until it has converged. The map is a ROS ``map_server`` file: the ``map``
-parameter, else the world's map (:func:`robots.localisation.world_map_path`: ``HOMEBOT_MAP``,
+parameter, else the map the robot localises in (``robot.map_path``), else the world's map (:func:`robots.localisation.world_map_path`: ``HOMEBOT_MAP``,
 else ``~/.cache/homebot/maps/<world>.yaml``, else the map shipped in
 ``skills/navigation/maps/<world>.yaml``, both made by ``homebot map build``). Locations and rooms
 come from the world file the backend loaded (``ctx.world_path``): each location's explicit
@@ -17,7 +17,7 @@ from __future__ import annotations
 import math
 from collections import OrderedDict
 from pathlib import Path
-from typing import Literal
+from typing import Any, Literal
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, model_validator
@@ -31,12 +31,24 @@ from skills.navigation.navigator import Navigator
 
 OUTCOMES = (SUCCEEDED, "no_valid_path", "goal_occupied", "timeout", "localisation_lost", "blocked", FAILED)
 _PLANNERS: OrderedDict = OrderedDict()
-__all__ = ["SHIPPED_MAPS", "GoToRoom", "Localise", "Navigate", "default_map_path", "room_goal"]
+__all__ = ["SHIPPED_MAPS", "GoToRoom", "Localise", "Navigate", "default_map_path", "map_for", "room_goal"]
 
 
 def default_map_path(world_path: Path | None) -> Path | None:
     """The world's map (the one the robot localises in, unless the backend was given another)."""
     return world_map_path(world_path)
+
+
+def map_for(param: str | None, robot: Any, world_path: Path | None) -> Path | None:
+    """The map to plan on: the skill's ``map`` parameter, else the map the robot localises in
+    (``robot.map_path``: an evaluation's staged copy of a world has no map of its own, and a plan
+    on another map than the localiser's would not line up), else the world's map."""
+    if param:
+        return Path(param)
+    own = getattr(robot, "map_path", None)
+    if isinstance(own, (str, Path)):
+        return Path(own)
+    return default_map_path(world_path)
 
 
 def _with_doors(grid, planner, robot, min_gap: float):  # type: ignore[no-untyped-def]
@@ -113,7 +125,7 @@ class _NavSkill(Skill):
             limits = (BaseLimits.from_description(desc) if desc is not None and hasattr(desc, "footprint_radius")
                       else BaseLimits.for_robot(robot.name))
             world = getattr(self.ctx, "world_path", None)
-            map_path = Path(self.params.map) if self.params.map else default_map_path(world)
+            map_path = map_for(self.params.map, robot, world)
             if map_path is None or not map_path.is_file():
                 raise HomebotError(f"no map for navigation (looked for {map_path})",
                                    hint=f"build one: homebot map build --world {Path(world).stem if world else 'NAME'} "
