@@ -23,7 +23,7 @@ states:
   take:
     include: ../tasks/pick.yaml
     with: {object: $found}
-    remap: {it: carried}           # not onto `found`: an include's outputs are reset before its inputs are read
+    remap: {it: carried}           # its own key (onto `found` would also work: an input keeps its value)
     transitions: {succeeded: back, failed: failed}
   back:
     include: ../tasks/navigate.yaml

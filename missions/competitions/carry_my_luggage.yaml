@@ -34,7 +34,7 @@ states:
   take:
     include: ../tasks/pick.yaml
     with: {object: $found}
-    remap: {it: carried}           # not onto `found`: an include's outputs are reset before its inputs are read
+    remap: {it: carried}           # its own key (onto `found` would also work: an input keeps its value)
     transitions: {succeeded: follow, failed: failed}
   follow:
     include: ../tasks/follow.yaml

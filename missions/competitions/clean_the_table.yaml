@@ -20,7 +20,7 @@ states:
         - include: ../tasks/find_object.yaml
           with: {category: dishes, where: kitchen table}
           remap: {it: found}
-        - include: ../tasks/pick.yaml    # its output goes elsewhere: an include's outputs are reset before its inputs are read
+        - include: ../tasks/pick.yaml    # its output to its own key
           with: {object: $found}
           remap: {it: carried}
         - include: ../tasks/navigate.yaml
