@@ -17,6 +17,7 @@ nothing or let go of the handle), ``not_found`` (no handle / open drawer / leaf 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 from pydantic import Field
@@ -555,7 +556,11 @@ class CloseFridge(ManipulationSkill):
     """Measure how far the refrigerator's door stands open (the leaf's points about the hinge, in
     depth), stand on its outer side a little ahead of it with the closed hand at the height of the
     handle, and turn the whole robot about the hinge back to shut: the hand meets the leaf and
-    pushes it into the magnetic seal. Shut when the camera sees no leaf off the front."""
+    pushes it into the magnetic seal. Shut only when the closed door is measured
+    (``fridge_seen_shut``): the lidar sees the front face across the door's width, or, when the
+    scan decides nothing, depth sees the front plane and the handle where the closed door
+    carries them; "no leaf seen" is never taken for shut. One more push if the leaf is still seen open, else ``door_stuck``
+    with what was measured."""
 
     name = "close_fridge"
     Params = CloseFridgeParams
@@ -577,7 +582,68 @@ class CloseFridge(ManipulationSkill):
         if ang is None:
             return self.fail("not_found", f"no open door of the {frame.name} in view")
         self.ctx.log(f"close_fridge: the door is {math.degrees(ang):.0f} deg open")
-        return await push_leaf_shut(self, body, frame, frame.hinge, ang)
+        for attempt in range(2):  # the push, and one more if the door is seen still open
+            r = await push_leaf_shut(self, body, frame, frame.hinge, ang)
+            if r != SUCCEEDED:
+                return r
+            # push_leaf_shut's look only says no leaf was seen off the front (it may be out of
+            # view, or the push met nothing): shut only when the closed door is measured
+            shut, why = await fridge_seen_shut(self, body, frame)
+            self.ctx.log(f"close_fridge: {'shut' if shut else 'not confirmed shut'}: {why}")
+            if shut:
+                return SUCCEEDED
+            again = await look_at_leaf(self, body, frame, frame.hinge, ang)
+            if again is None or attempt == 1:
+                break
+            self.ctx.log(f"close_fridge: the door is still {math.degrees(again):.0f} deg open; pushing once more")
+            ang = again
+        return self.fail("door_stuck", f"after the push the {frame.name}'s closed door is not measured: {why}")
+
+
+@dataclass(frozen=True)
+class _FrontLine:
+    """The closed refrigerator door's front face as a doorway line for :func:`doorway_seen`."""
+
+    name: str
+    centre: np.ndarray
+    width: float
+    hinge: np.ndarray
+    along: np.ndarray
+    room: str = ""
+
+
+async def fridge_seen_shut(sk, body: Body, frame) -> tuple[bool, str]:  # type: ignore[no-untyped-def]
+    """Whether the refrigerator's door is measured closed, by a positive measurement (never by
+    nothing seen). First the lidar (its plane, ~0.18 m up on the HSR, cuts the door, which
+    reaches the floor): the navigation door layer's line test on the closed front face, tight
+    (3 cm, no 10 cm stretch unaccounted for) since a fridge door is narrow and thin: ``closed``
+    is shut, ``open`` is not. When the scan says neither (no lidar, line not in view), depth:
+    looking at the closed door's front, the front plane within 3 cm of the map's and the handle
+    bar off it where the closed door carries it (within 6 cm of ``width - 6 cm`` from the hinge
+    along the front). The reason says what was measured."""
+    from skills.manipulation.fridge import find_fridge_handle
+
+    start = frame.front - (frame.width / 2) * frame.along
+    line = _FrontLine(frame.name, np.asarray(frame.front, float), float(frame.width), start, frame.along)
+    state, why = await doorway_seen(sk, body, line, min_gap=0.10, tolerance=0.03)
+    if state == "closed":
+        return True, f"the lidar sees the front face across the door ({why})"
+    if state == "open":
+        return False, f"the lidar sees the door open ({why})"
+    for _ in range(2):
+        await aim(sk, np.array([*frame.front, 0.95]), body)
+        await sk.sleep(0.3)
+        got = find_fridge_handle(body.local_image(sk.ctx.robot.camera.capture()), frame)
+        if got is not None:
+            break
+    if got is None:
+        return False, f"the lidar: {state} ({why}); no front plane with a handle seen where the closed door stands"
+    h, plane = got
+    along = float((h[:2] - frame.hinge) @ frame.along)
+    want = frame.width - 0.06
+    ok = abs(plane) < 0.03 and abs(along - want) < 0.06
+    return ok, (f"the lidar: {state} ({why}); front plane {plane * 100:+.1f} cm off the closed door's, handle {along:.2f} m along from the hinge "
+                f"(closed: {want:.2f} m)")
 
 
 R_PALM_UP = np.column_stack([[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]])
@@ -719,11 +785,12 @@ class CloseDoor(ManipulationSkill):
         return SUCCEEDED
 
 
-async def doorway_seen(sk, body: Body, d) -> tuple[str, str]:  # type: ignore[no-untyped-def]
+async def doorway_seen(sk, body: Body, d, min_gap: float = 0.55, tolerance: float = 0.12) -> tuple[str, str]:  # type: ignore[no-untyped-def]
     """``open`` / ``closed`` / ``unknown`` for the doorway ``d`` (a :class:`doors.DoorFrame`) from
     lidar scans, by the navigation door layer's test (:class:`skills.navigation.doors.DoorLayer`:
     beams ending on the doorway's line are the leaf, beams beyond it pass through; closed only
-    when the leaf accounts for the whole width). The base first turns to face the doorway's
+    when the leaf accounts for the whole width; ``min_gap`` and ``tolerance`` as the layer's,
+    tighter for a refrigerator's front). The base first turns to face the doorway's
     centre so the line is in the laser's field; the reason gives the beam counts."""
     from skills.manipulation.body import heading_to
     from skills.navigation.doors import DoorEntry, DoorLayer
@@ -737,7 +804,7 @@ async def doorway_seen(sk, body: Body, d) -> tuple[str, str]:  # type: ignore[no
     free = d.hinge + d.width * d.along
     entry = DoorEntry(name=d.name, between=(d.room, d.room), start=(float(d.hinge[0]), float(d.hinge[1])),
                       end=(float(free[0]), float(free[1])))
-    layer = DoorLayer(None, [entry])
+    layer = DoorLayer(None, [entry], min_gap=min_gap, tolerance=tolerance)
     st = layer.doors[d.name]
     for _ in range(3):  # a few scans: the state settles only on informative ones
         s = robot.lidar.scan()

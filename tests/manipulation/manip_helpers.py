@@ -95,6 +95,8 @@ def inject(b: SimBackend, fault: str, **kw: Any) -> None:
 
     * ``door_locked`` (``door=``): the leaf's latch never releases, whatever the lever does;
     * ``drawer_stuck`` (``drawer=``): the drawer's slide holds against 500 N;
+    * ``fridge_held`` (``fridge=``, ``deg=``): a stage hand holds the refrigerator's door open at
+      ``deg`` (a 5000 N m hinge motor; the seal's controller stays off outside its zone);
     * ``object_moved`` (``name=``, ``by=(dx, dy)``): the object is shifted on its support;
     * ``grasp_slips`` (``name=``, ``mass=``): the object gets heavier than the hand can hold;
     * ``person_gives`` (``name=``): the person puts the object into the robot's open palm-up hand;
@@ -109,6 +111,11 @@ def inject(b: SimBackend, fault: str, **kw: Any) -> None:
     elif fault == "drawer_stuck":
         d = b.world.drawers[kw["drawer"]]
         b.pc.setJointMotorControl2(d.body, d.joint, pb.VELOCITY_CONTROL, targetVelocity=0.0, force=500.0)
+    elif fault == "fridge_held":
+        d = b.world.fridge_doors[kw.get("fridge", "refrigerator")]
+        b.pc.resetJointState(d.body, d.joint, math.radians(float(kw.get("deg", 70.0))), 0.0)
+        d._in_zone = False  # the seal switches its motor only on crossing its zone: it stays off
+        b.pc.setJointMotorControl2(d.body, d.joint, pb.VELOCITY_CONTROL, targetVelocity=0.0, force=5000.0)
     elif fault == "object_moved":
         bid = b.world.objects[kw["name"]]
         p, q = b.pc.getBasePositionAndOrientation(bid)
