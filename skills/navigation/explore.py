@@ -13,7 +13,9 @@ A frontier is unknown space that touches known free space (the inside of a cabin
 the cells the laser hit, is not one), and a target counts as explored once no such unknown is
 left within the robot's reach of it, checked every second while driving: the robot then turns
 to the next frontier without stopping. Only a target it stood on and still could not see, or
-could not plan to, is given up (a 0.75 m square around it). Frontier search and planning run on
+could not plan to, is given up (a 0.75 m square around it), and so is a target near one seen
+explored half a minute or more before: frontier that came back is unknown the noisy laser only
+flickers into, and the nearest-first choice would otherwise return to it for ever. Frontier search and planning run on
 the part of the grid the laser has reached (plus a margin), not the whole 30 m square.
 """
 
@@ -99,10 +101,15 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
         sense()
     robot.base.command_velocity(0.0, 0.0, 0.0)
     failed: list[tuple[float, float]] = []
+    cleared: list[tuple[float, float, float]] = []  # (x, y, t) of targets seen explored
+    held = 0  # trips in a row the follower stopped short of the target
     reason = "no reachable frontier left"
     while t < budget:
         here = slam.pose
-        grid = _working_grid(mapper, here)
+        # furniture seen only as legs filled in, as in the map it writes: on the bare grid the
+        # planner routed the base under the apartment's kitchen table (between its legs) and the
+        # follower stood blocked at its edge, every frontier after that given up in 3 s
+        grid = close_furniture(_working_grid(mapper, here))
         # the map changes every trip: a flat exact search, no precomputation to amortise
         planner = NavPlanner(grid, limits.radius + 0.03, limits.max_linear_speed, limits.max_linear_acceleration,
                              mode="exact", landmarks=0)
@@ -110,6 +117,13 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
         target = _nearest_frontier(grid, planner, here, failed, mapper.hit_box)
         if target is None:
             break
+        if _came_back(target, cleared, t):
+            # seen explored before, frontier again now: unknown the laser only flickers into (under
+            # a bed, between a wardrobe's legs); without this the robot circled the apartment's
+            # bedroom between four such spots for 300 s and the budget ran out before the kitchen
+            failed.append(target)
+            log(f"t={t:6.1f}s gave up on ({target[0]:.2f}, {target[1]:.2f}): its frontier came back after it was seen")
+            continue
         try:
             path = planner.plan(here[:2], target)
         except GoalError:
@@ -138,7 +152,28 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
             # re-target once the frontier has been seen (no frontier unknown within reach of it)
             if round(t / dt) % 10 == 0 and not _frontier_near(mapper, target, reach_cells):
                 seen = True
+                cleared.append((target[0], target[1], t))
                 break
+        p = slam.pose
+        short = math.hypot(target[0] - p[0], target[1] - p[1]) > 0.3
+        if not seen and short and fol.state.status in ("blocked", "stuck") and held < 2:
+            # held short of the target by the follower (boxed in between a wall, a bin and a
+            # table's legs in the apartment's kitchen): not the target's fault; without this every
+            # frontier left was given up from that corner in 3 s each, the office among them
+            held += 1
+            log(f"t={t:6.1f}s {fol.state.status} {math.hypot(target[0] - p[0], target[1] - p[1]):.2f} m short of "
+                f"({target[0]:.2f}, {target[1]:.2f}): stepping away from what is near")
+            away = _away_from_obstacles(mapper, p)
+            c, s_ = math.cos(p[2]), math.sin(p[2])
+            v = 0.15
+            for _ in range(round(1.5 / dt)):
+                robot.base.command_velocity(v * (c * away[0] + s_ * away[1]), v * (-s_ * away[0] + c * away[1]), 0.0)
+                advance()
+                t += dt
+                sense()
+            robot.base.command_velocity(0.0, 0.0, 0.0)
+            continue
+        held = 0
         if not seen and _frontier_near(mapper, target, reach_cells):
             # stood there (or gave up after 60 s) and still unknown: space the laser cannot see
             # into from there, such as behind a piece of furniture; not a target again
@@ -157,6 +192,44 @@ Smaller frontiers (a gap between a cabinet and the wall) are not worth a trip.""
 SCAN_EVERY = 2
 """While driving, a scan is integrated every this many ticks (5 Hz at dt 0.1: 6 cm apart at top
 speed, plenty for ICP, and half the mapping cost)."""
+
+
+REVISIT_RADIUS = 0.5
+"""A new target this close (m) to one seen explored :data:`REVISIT_AGE` s or more ago is frontier
+that came back, not new ground."""
+REVISIT_AGE = 30.0
+"""Seconds after which a frontier seen explored and back again is given up. Following one frontier
+edge picks a new target a few centimetres on every second or two, so within this time a nearby
+target is the same edge being followed."""
+
+
+def _away_from_obstacles(mapper: LogOddsMapper, p: tuple[float, float, float], within: float = 0.6) -> tuple[float, float]:
+    """Unit direction (map frame) away from the occupied cells within ``within`` m of ``p``,
+    each weighted by its inverse squared distance; backwards along the heading if none."""
+    res = mapper.resolution
+    ox, oy, _ = mapper.origin
+    r, c = int((p[1] - oy) / res), int((p[0] - ox) / res)
+    k = math.ceil(within / res)
+    r0, c0 = max(r - k, 0), max(c - k, 0)
+    rr, cc = np.nonzero(mapper.logodds[r0 : r + k + 1, c0 : c + k + 1] > 0.5)
+    dx = p[0] - (ox + (cc + c0 + 0.5) * res)
+    dy = p[1] - (oy + (rr + r0 + 0.5) * res)
+    d2 = dx**2 + dy**2
+    sel = (d2 <= within**2) & (d2 > 1e-6)
+    vx, vy = float((dx[sel] / d2[sel]).sum()), float((dy[sel] / d2[sel]).sum())
+    n = math.hypot(vx, vy)
+    if n < 1e-9:
+        return -math.cos(p[2]), -math.sin(p[2])
+    return vx / n, vy / n
+
+
+def _came_back(target: tuple[float, float], cleared: list[tuple[float, float, float]], t: float) -> bool:
+    """Is ``target`` near a target seen explored (``cleared``: x, y, time) at least
+    :data:`REVISIT_AGE` s before ``t``? Unknown that turns frontier again after the laser cleared it
+    (the noisy beams graze it: under a bed, between legs, at a doorway's jamb) would draw the robot
+    back forever, since the nearest frontier always wins; the first time it comes back it is given up."""
+    return any(t - tc >= REVISIT_AGE and math.hypot(target[0] - x, target[1] - y) <= REVISIT_RADIUS
+               for x, y, tc in cleared)
 
 
 TURN_COST = 0.4

@@ -6,7 +6,10 @@ A full ``homebot map build`` of a generated home takes minutes, so it is measure
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
+import pytest
 
 from sim.worlds.coverage import map_coverage
 from sim.worlds.generate import generate
@@ -51,3 +54,55 @@ def test_coverage_of_the_truth_is_complete_and_a_wall_gap_is_a_leak() -> None:
     gap = (X > hall.min[0] - 1.0) & (X < hall.min[0] + 0.12) & (Y > hall.min[1] + 0.1) & (Y < hall.min[1] + 0.6)
     leak[gap] = 0
     assert not map_coverage(world, leak, origin, res).closed
+
+
+def test_a_frontier_that_comes_back_after_it_was_seen_is_given_up_for_the_far_room() -> None:
+    """The apartment's bedroom (issue 17): unknown under the bed turns frontier again after the
+    robot saw it explored; nearest-first, the robot went back to it for 300 s and never reached
+    the kitchen. On a synthetic flat: a corridor with a small unknown pocket near the robot (the
+    flickering spot) and the open end of the corridor far away (the unmapped room)."""
+    from skills.navigation.explore import _came_back, _nearest_frontier
+    from skills.navigation.grid import OccupancyGrid
+    from skills.navigation.planner import NavPlanner
+
+    res = 0.05
+    data = np.full((40, 200), 100, np.int8)  # 2 m x 10 m, walls all round
+    data[5:35, 2:198] = 0  # a 1.5 m wide corridor, free
+    data[28:35, 40:52] = -1  # the pocket beside the robot, 1.5 m from it
+    data[5:35, 170:198] = -1  # the far end, not yet seen
+    grid = OccupancyGrid(data, res, (0.0, 0.0, 0.0))
+    planner = NavPlanner(grid, 0.26, mode="exact", landmarks=0)
+    here = (0.6, 1.0, 0.0)
+    box = [0.0, 0.0, 10.0, 2.0]
+    # the first visit: the robot follows the pocket's edge, a target every second or so, each
+    # seen explored (the map is static here, so the ones done are masked instead)
+    cleared: list[tuple[float, float, float]] = []
+    done: list[tuple[float, float]] = []
+    while (t := _nearest_frontier(grid, planner, here, done, box)) is not None and t[0] < 4.0:
+        assert not _came_back(t, cleared, 10.0 + len(cleared))  # the same edge, seconds later
+        cleared.append((t[0], t[1], 10.0 + len(cleared)))
+        done.append(t)
+    assert 1 <= len(cleared) < 20 and t is not None and t[0] > 7.5
+    # a minute later the pocket is frontier again: every target there is given up, and the next
+    # one is the far end
+    failed: list[tuple[float, float]] = []
+    nxt = _nearest_frontier(grid, planner, here, failed, box)
+    assert nxt is not None and nxt[0] < 4.0 and _came_back(nxt, cleared, 70.0)
+    while nxt is not None and _came_back(nxt, cleared, 70.0):
+        failed.append(nxt)
+        nxt = _nearest_frontier(grid, planner, here, failed, box)
+    assert nxt is not None and nxt[0] > 7.5
+
+
+def test_held_short_of_a_target_the_robot_steps_away_from_the_corner_it_is_boxed_in() -> None:
+    """The apartment's kitchen corner: a wall to the west, a bin to the south; the step away
+    points north-east, out of the corner (and backwards when nothing is mapped near)."""
+    from skills.navigation.explore import _away_from_obstacles
+    from skills.navigation.mapping import LogOddsMapper
+
+    m = LogOddsMapper(0.0, 0.0, 3.0, 3.0, 0.05)
+    m.logodds[:, 0:2] = 3.0  # the west wall, x < 0.1
+    m.logodds[0:10, 2:12] = 3.0  # the bin, y < 0.5
+    ax, ay = _away_from_obstacles(m, (0.4, 0.8, 0.0))
+    assert ax > 0.3 and ay > 0.3 and abs(math.hypot(ax, ay) - 1.0) < 1e-9
+    assert _away_from_obstacles(m, (2.0, 2.5, math.pi / 2)) == pytest.approx((0.0, -1.0), abs=1e-9)
