@@ -103,6 +103,20 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
     failed: list[tuple[float, float]] = []
     cleared: list[tuple[float, float, float]] = []  # (x, y, t) of targets seen explored
     held = 0  # trips in a row the follower stopped short of the target
+    boxed = 0  # searches in a row that found nothing from a cell the planner cannot start from
+
+    def step_away(t: float) -> float:
+        """1.5 s at 0.15 m/s away from the occupied cells near the pose estimate, scanning."""
+        p = slam.pose
+        away = _away_from_obstacles(mapper, p)
+        c, s_ = math.cos(p[2]), math.sin(p[2])
+        for _ in range(round(1.5 / dt)):
+            robot.base.command_velocity(0.15 * (c * away[0] + s_ * away[1]), 0.15 * (-s_ * away[0] + c * away[1]), 0.0)
+            advance()
+            t += dt
+            sense()
+        robot.base.command_velocity(0.0, 0.0, 0.0)
+        return t
     reason = "no reachable frontier left"
     while t < budget:
         here = slam.pose
@@ -110,13 +124,28 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
         # planner routed the base under the apartment's kitchen table (between its legs) and the
         # follower stood blocked at its edge, every frontier after that given up in 3 s
         grid = close_furniture(_working_grid(mapper, here))
-        # the map changes every trip: a flat exact search, no precomputation to amortise
-        planner = NavPlanner(grid, limits.radius + 0.03, limits.max_linear_speed, limits.max_linear_acceleration,
-                             mode="exact", landmarks=0)
+        # the map changes every trip: a flat exact search, no precomputation to amortise; boxed in
+        # (see below), the next search and trip plan with a thinner margin to get out
+        planner = NavPlanner(grid, limits.radius + (0.03 if boxed == 0 else -0.02), limits.max_linear_speed,
+                             limits.max_linear_acceleration, mode="exact", landmarks=0)
         reach_cells = _reach_cells(planner.costmap.radius, grid.resolution)
         target = _nearest_frontier(grid, planner, here, failed, mapper.hit_box)
         if target is None:
+            r0, c0 = grid.world_to_cell(here[0], here[1])
+            inside = 0 <= r0 < grid.shape[0] and 0 <= c0 < grid.shape[1]
+            if inside and not planner.costmap.traversable[r0, c0] and boxed < 1:
+                # the robot stands where the planner cannot start (beside the apartment's bed,
+                # its legs filled in, the bedside table at its back): nothing is reachable from
+                # there, which is not "no frontier left"; step out and search again
+                boxed += 1
+                log(f"t={t:6.1f}s no frontier reachable from where it stands: stepping away from what is near")
+                t = step_away(t)
+                continue
+            if boxed == 1:
+                boxed = 2  # the thin-margin search found nothing either
+                continue
             break
+        boxed = 0
         if _came_back(target, cleared, t):
             # seen explored before, frontier again now: unknown the laser only flickers into (under
             # a bed, between a wardrobe's legs); without this the robot circled the apartment's
@@ -163,15 +192,7 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
             held += 1
             log(f"t={t:6.1f}s {fol.state.status} {math.hypot(target[0] - p[0], target[1] - p[1]):.2f} m short of "
                 f"({target[0]:.2f}, {target[1]:.2f}): stepping away from what is near")
-            away = _away_from_obstacles(mapper, p)
-            c, s_ = math.cos(p[2]), math.sin(p[2])
-            v = 0.15
-            for _ in range(round(1.5 / dt)):
-                robot.base.command_velocity(v * (c * away[0] + s_ * away[1]), v * (-s_ * away[0] + c * away[1]), 0.0)
-                advance()
-                t += dt
-                sense()
-            robot.base.command_velocity(0.0, 0.0, 0.0)
+            t = step_away(t)
             continue
         held = 0
         if not seen and _frontier_near(mapper, target, reach_cells):
