@@ -1,6 +1,6 @@
 """The README and the --help texts are what a newcomer runs first: every example must work.
 
-* ``.ci/run`` runs the README's test command character for character (a green CI means the
+* ``.ci/run`` runs the README's test command as written, one part per line (a green CI means the
   README's set-up works).
 * Every ``homebot ...`` command in the README's code blocks and inline code runs without an
   internal error, in a scratch folder beside links to the repository's folders. Commands that
@@ -83,7 +83,9 @@ def test_ci_runs_the_readme_test_command_verbatim() -> None:
     (setup,) = re.findall(r"Run the tests:\n\n    (.+)\n", README)
     assert setup == "pip install -e '.[test]' && pytest -q"
     ci = (ROOT / ".ci" / "run").read_text().splitlines()
-    assert setup in ci, "the README's test command must be a line of .ci/run, character for character"
+    parts = setup.split(" && ")  # under `set -e`, consecutive lines run as `&&` does
+    assert any(ci[i : i + len(parts)] == parts for i in range(len(ci))), (
+        "the README's test command must run in .ci/run as written: its parts as consecutive lines")
     assert any(line.startswith("set -euo pipefail") for line in ci)
     (install,) = re.findall(r"headless\):\n\n    (.+)\n", README)
     assert install == "pip install -e . && homebot run missions/smoke.yaml"
