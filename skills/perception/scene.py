@@ -46,7 +46,7 @@ class Scene:
 
     def detector(self, name: str, where: str | None = None) -> Any:
         """The robot's detector back end ``name``, loaded once; a back end that needs to know the
-        robot (sim's ``oracle`` finds its simulator through it) gets it from ``load_detector``."""
+        robot gets it from ``load_detector``."""
         if name not in self.detectors:
             from skills.perception.detectors import load_detector
 

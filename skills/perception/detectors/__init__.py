@@ -43,7 +43,7 @@ class Detector(Protocol):
 
 
 def detector_names() -> list[str]:
-    """The registered detector back ends, sorted (``default``, ``oracle``, ``yolo``, plug-ins)."""
+    """The registered detector back ends, sorted (``default``, ``yolo`` and the plug-ins installed)."""
     return sorted({ep.name for ep in entry_points(group=GROUP)})
 
 
@@ -55,8 +55,8 @@ def load_detector(name: str = "default", *, where: str | None = None, robot: Any
         where: where the name came from (``mission.yaml:12:9``, ``--detector``), put in front of
             the error so the user sees which line to fix.
         robot: the robot whose captures the detector will see; handed to a back end whose factory
-            has a ``robot`` parameter (sim's ``oracle`` finds its simulator through it), so a skill
-            loads every back end the same way without knowing what one needs.
+            has a ``robot`` parameter (a back end that keys its state by robot), so a skill loads
+            every back end the same way without knowing what one needs.
         options: keyword options passed to the back end's factory.
 
     Raises:
