@@ -100,18 +100,21 @@ def pick_episode(motion: str, robot: str, seed: int) -> dict:
         obj, surf = seen
         z0 = float(b.oracle.object_pose(sc.object)[2, 3])
         out, t, logs, _ = run_skill(b, "pick", {"motion": motion}, {"object": obj, "surface": surf})
-        if motion == "place" and out == "succeeded":
-            pass
         held = _held(b, sc.object)
         lifted = float(b.oracle.object_pose(sc.object)[2, 3]) - z0
         ok = held and (lifted > 0.03 or _off_support(b, sc))
-        res = {"outcome": out, "success": bool(ok), "time": t, "held": held, "lifted": round(lifted, 3),
-               "reason": "" if ok else (logs[-1] if logs else "")}
-        if VERBOSE:
-            res["log"] = logs
-        return res
+        return _judged(out, t, logs, ok, held=held, lifted=round(lifted, 3))
     finally:
         b.close()
+
+
+def _judged(out: str, t: float, logs: list[str], ok: bool, **fields: object) -> dict:
+    """One episode's line: the skill's outcome, the verdict from the truth, the figures that
+    judged it, the skill's last word when it failed (and its whole log with ``--verbose``)."""
+    res = {"outcome": out, "success": bool(ok), "time": t, **fields, "reason": "" if ok else (logs[-1] if logs else "")}
+    if VERBOSE:
+        res["log"] = logs
+    return res
 
 
 def _dummy(sc):  # type: ignore[no-untyped-def]
@@ -156,11 +159,7 @@ def door_episode(kind: str, robot: str, seed: int) -> dict:
         hinge = math.degrees(b.oracle.door_angles("lab door")[0])
         inside = b.oracle.robot_pose().x > 4.3
         ok = hinge > 60.0 and inside
-        res = {"outcome": out, "success": bool(ok), "time": t, "door_deg": round(hinge, 1), "inside": inside,
-               "reason": "" if ok else (logs[-1] if logs else "")}
-        if VERBOSE:
-            res["log"] = logs
-        return res
+        return _judged(out, t, logs, ok, door_deg=round(hinge, 1), inside=inside)
     finally:
         b.close()
 
@@ -179,11 +178,7 @@ def drawer_episode(kind: str, robot: str, seed: int) -> dict:
         out, t, logs, _ = run_skill(b, "open_drawer", {"drawer": k}, {})
         opening = b.oracle.drawer_opening(f"drawer cabinet/drawer_{k}")
         ok = opening > 0.2 and out == "succeeded"  # out by truth, and the skill knew it
-        res = {"outcome": out, "success": bool(ok), "time": t, "drawer": k, "opening": round(opening, 3),
-               "reason": "" if ok else (logs[-1] if logs else "")}
-        if VERBOSE:
-            res["log"] = logs
-        return res
+        return _judged(out, t, logs, ok, drawer=k, opening=round(opening, 3))
     finally:
         b.close()
 
@@ -200,11 +195,7 @@ def fridge_episode(kind: str, robot: str, seed: int) -> dict:
         out, t, logs, _ = run_skill(b, "open_fridge", {}, {})
         deg = math.degrees(b.oracle.fridge_angle("refrigerator"))
         ok = deg > 60.0 and out == "succeeded"  # open by truth, and the skill knew it
-        res = {"outcome": out, "success": bool(ok), "time": t, "door_deg": round(deg, 1),
-               "reason": "" if ok else (logs[-1] if logs else "")}
-        if VERBOSE:
-            res["log"] = logs
-        return res
+        return _judged(out, t, logs, ok, door_deg=round(deg, 1))
     finally:
         b.close()
 
