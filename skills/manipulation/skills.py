@@ -18,7 +18,7 @@ robot's own camera (``skills.manipulation.sensing``) before it touches anything.
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
@@ -55,6 +55,18 @@ class ManipulationSkill(AsyncSkill):
         self.outcome_msg = reason
         self.ctx.log(f"{self.name}: {outcome}: {reason}")
         return outcome
+
+    def located(self, lookup: Any, name: Any, what: str) -> Any:
+        """``lookup(world_path, name)``: where the world file puts a door or the refrigerator (the
+        robot's semantic map), or None after failing with the reason (no world file, no such one)."""
+        if self.ctx.world_path is None:
+            self.fail(FAILED, f"no world file: {what} is unknown")
+            return None
+        try:
+            return lookup(self.ctx.world_path, name)
+        except KeyError as exc:
+            self.fail(FAILED, str(exc.args[0]))
+            return None
 
     def terminate(self, outcome: str) -> None:
         super().terminate(outcome)
@@ -295,12 +307,9 @@ class OpenDoor(ManipulationSkill):
         from skills.manipulation.motions import Grip
         from skills.manipulation.sensing import aim
 
-        if self.ctx.world_path is None:
-            return self.fail(FAILED, "no world file: the doorway is unknown")
-        try:
-            frame = door_frame(self.ctx.world_path, self.params.door)
-        except KeyError as exc:
-            return self.fail(FAILED, str(exc.args[0]))
+        frame = self.located(door_frame, self.params.door, "the doorway")
+        if frame is None:
+            return FAILED
         body = self.body()
         robot = self.ctx.robot
         off = float(getattr(body.kin, "arm_plane_offset", 0.0))

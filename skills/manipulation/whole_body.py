@@ -432,12 +432,9 @@ class OpenFridge(ManipulationSkill):
             fridge_frame,
         )
 
-        if self.ctx.world_path is None:
-            return self.fail(FAILED, "no world file: the refrigerator is unknown")
-        try:
-            frame = fridge_frame(self.ctx.world_path, self.params.location)
-        except KeyError as exc:
-            return self.fail(FAILED, str(exc.args[0]))
+        frame = self.located(fridge_frame, self.params.location, "the refrigerator")
+        if frame is None:
+            return FAILED
         robot = self.ctx.robot
         for attempt in range(self.params.attempts):
             self._body = Body(self)  # a fresh frame each attempt: the last one froze its own
@@ -570,12 +567,9 @@ class CloseFridge(ManipulationSkill):
     async def run(self) -> str:
         from skills.manipulation.fridge import fridge_frame
 
-        if self.ctx.world_path is None:
-            return self.fail(FAILED, "no world file: the refrigerator is unknown")
-        try:
-            frame = fridge_frame(self.ctx.world_path, self.params.location)
-        except KeyError as exc:
-            return self.fail(FAILED, str(exc.args[0]))
+        frame = self.located(fridge_frame, self.params.location, "the refrigerator")
+        if frame is None:
+            return FAILED
         body = self.body()
         await stow(self, body)
         ang = await look_at_leaf(self, body, frame, frame.hinge, None)
@@ -731,12 +725,9 @@ class CloseDoor(ManipulationSkill):
         from skills.manipulation.doors import door_frame
         from skills.manipulation.fridge import DOOR_T, FridgeFrame
 
-        if self.ctx.world_path is None:
-            return self.fail(FAILED, "no world file: the doorway is unknown")
-        try:
-            d = door_frame(self.ctx.world_path, self.params.door)
-        except KeyError as exc:
-            return self.fail(FAILED, str(exc.args[0]))
+        d = self.located(door_frame, self.params.door, "the doorway")
+        if d is None:
+            return FAILED
         body = self.body()
         await stow(self, body)
         # the leaf's room-side face runs through the hinge axis (the sim and most doors): a frame
