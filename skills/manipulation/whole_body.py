@@ -25,7 +25,7 @@ from pydantic import Field
 from engine.skill import FAILED, SUCCEEDED
 from robots.hal import Pose2D, normalize_angle
 from skills.manipulation.approach import plan_approach
-from skills.manipulation.body import R_HORIZONTAL, Body, rz, to_base
+from skills.manipulation.body import R_HORIZONTAL, Body, rz, to_base, to_map
 from skills.manipulation.body import _inverse as _inverse_pose
 from skills.manipulation.drawers import (
     BACK_OFF,
@@ -101,6 +101,43 @@ async def leave(sk, body: Body, d: float = 0.15) -> None:  # type: ignore[no-unt
     await stow(sk, body)
 
 
+def reach_band(body: Body, R_base: np.ndarray, y: float, z: float, lo: float = 0.15, hi: float = 1.0) -> list[float]:
+    """The finger-tip distances ahead of the base (``base_footprint`` x, 1 cm apart) at which the
+    hand reaches with orientation ``R_base`` at lateral ``y`` and height ``z``: the widest run."""
+    xs = [float(x) for x in np.arange(lo, hi, 0.01) if body.solve(body.palm_for_tip(R_base, [x, y, z])) is not None]
+    runs: list[list[float]] = []
+    for x in xs:
+        if runs and x - runs[-1][-1] < 0.015:
+            runs[-1].append(x)
+        else:
+            runs.append([x])
+    return max(runs, key=len) if runs else []
+
+
+STAGE_AHEAD = 0.28
+"""How far in front of a handle bar (m) the staged finger tips wait before the base creeps them
+in: on its way down from the stowed pose the hand sweeps forward of where it ends (the HSR's arm
+passes level, 15 cm further out, before it slopes down to a bottom handle)."""
+
+
+def stand_for_bar(body: Body, h: np.ndarray, yaw: float) -> tuple[Pose2D, float] | None:
+    """(the base pose facing ``yaw`` from which the level hand, fingers above and below the
+    bar, is staged ``STAGE_AHEAD`` before the handle at ``h``; the staged tip's x in the base
+    frame), or None when the hand cannot be held level at that height. The staged tip sits 5 cm
+    inside the near end of the reach band at that height, so the hand can still back off from
+    the front before it closes (the HSR at 0.2 m: a 12 cm band, the lift near 0)."""
+    Rb = R_HORIZONTAL @ rz(math.pi / 2)
+    off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+    band = reach_band(body, Rb, off, float(h[2]))
+    if not band:
+        return None
+    x = band[0] + 0.05 if band[-1] - band[0] >= 0.08 else (band[0] + band[-1]) / 2
+    fwd = np.array([math.cos(yaw), math.sin(yaw)])
+    left = np.array([-fwd[1], fwd[0]])
+    xy = h[:2] - (x + STAGE_AHEAD) * fwd - off * left
+    return Pose2D(float(xy[0]), float(xy[1]), yaw), float(x)
+
+
 class DrawerParams(_P):
     location: str = Field("drawer cabinet", description="the cabinet's location in the world (the robot stands at its approach pose)")
     drawer: int = Field(1, ge=1, le=6, description="which drawer, counted from the bottom")
@@ -146,16 +183,23 @@ class OpenDrawer(ManipulationSkill):
                     return self.fail("not_found", f"the handle seen at {z_seen:.2f} m is gone")
                 self.ctx.log(f"open_drawer: the handle again at {np.round(h, 3).tolist()}")
             R = rz(b.yaw) @ R_HORIZONTAL @ rz(math.pi / 2)  # fingers above and below the bar
-            grip = Grip("drawer", R, h + 0.02 * fwd, -0.12 * fwd, np.zeros(3))
-            goal = plan_approach(body, grip, b.yaw, Surface(height=float(h[2]), centre=h.tolist(), edge_point=h.tolist()))
-            if goal is None:
-                return self.fail("not_reachable", "no base pose reaches the handle")
-            # unfold the arm 20 cm further back (it sweeps forward on the way down), then creep in
-            back = Pose2D(goal.x - 0.2 * fwd[0], goal.y - 0.2 * fwd[1], goal.yaw)
+            # the whole body: the base stands where the hand, horizontal at the handle's height
+            # (the HSR's torso low and its arm sloping down for the bottom drawer: a 12 cm band
+            # of reach), unfolds clear in front of the bar, then the base creeps it in
+            stand = stand_for_bar(body, h, b.yaw)
+            if stand is None:
+                return self.fail("not_reachable", f"the hand cannot reach a handle at {h[2]:.2f} m held level")
+            back, x_stage = stand
             if await body.base_to(back) != "done":
                 return self.fail("not_reachable", "the base did not reach the handle")
             await body.open_hand(angle_for_gap(body.desc.gripper, HANDLE_GAP))
-            staged = Grip("drawer", R, h - 0.25 * fwd, np.zeros(3), grip.lift)
+            # the arm moves in a vertical plane: put that plane through the handle by the base
+            # (it stops within a centimetre or so of its goal), and stage in it
+            off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+            side = float(to_base(body.base_pose(), h)[1]) - off
+            if abs(side) > 0.004:
+                await creep(body, (0.0, math.copysign(1.0, side)), 0.03, abs(side), timeout=5.0)
+            staged = Grip("drawer", R, to_map(body.base_pose(), [x_stage, off, float(h[2])]), np.zeros(3), np.zeros(3))
             r = await stage(body, staged)
             if r != "done":
                 return self.fail("not_reachable", f"the hand cannot reach the handle's height ({r})")
