@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Literal
 
 import numpy as np
@@ -174,22 +175,35 @@ def face_heading(points: np.ndarray, k: int = 12) -> float | None:
     return float(np.angle(z) / 4)
 
 
-def fit_model(points: np.ndarray, cam_origin: np.ndarray, cls: ObjectClass, support: float | None,
-              yaw0: float, iterations: int = 10, max_distance: float = 0.03, max_points: int = 400) -> tuple[np.ndarray, float, float]:
-    """ICP of the class model onto the cloud, rotating about z only: (model pose 4x4, yaw, RMSE)."""
+@lru_cache(maxsize=128)
+def _model(shape: str, size: tuple[float, float, float], spacing: float) -> tuple[np.ndarray, np.ndarray, object, np.ndarray]:
+    """A class's model samples, normals, their cKDTree (in the model's own frame, built once per
+    class and kept) and the model's box centre."""
     from scipy.spatial import cKDTree
 
+    mp, mn = model_cloud(shape, size, spacing)
+    return mp, mn, cKDTree(mp), 0.5 * (mp.min(axis=0) + mp.max(axis=0))
+
+
+def fit_model(points: np.ndarray, cam_origin: np.ndarray, cls: ObjectClass, support: float | None,
+              yaw0: float, iterations: int = 6, max_distance: float = 0.03, max_points: int = 200,
+              keep: int = 2, probe: int = 3, spacing: float = 0.01) -> tuple[np.ndarray, float, float]:
+    """ICP of the class model onto the cloud, rotating about z only: (model pose 4x4, yaw, RMSE).
+
+    Each cloud point is matched to the nearest model point that faces the camera (of its ``4``
+    nearest: the model's cKDTree is built once per class, the cloud is moved into the model's
+    frame instead of the model into the map); every start heading runs ``probe`` iterations and
+    only the ``keep`` best go on to convergence (at most ``iterations``). Starts: the PCA heading
+    and, for a box, its side faces' heading, each turned by quarter or half turns.
+    """
     if len(points) > max_points:
         points = points[:: int(math.ceil(len(points) / max_points))]
-    mp, mn = model_cloud(cls.shape, cls.size)
+    mp, mn, tree, _ = _model(cls.shape, tuple(float(v) for v in cls.size), spacing)
+    n_model = len(mp)
     sx, sy, sz = cls.size
     base_z = support if support is not None else float(points[:, 2].min())
     c = points.mean(axis=0)
-    view = c[:2] - cam_origin[:2]
-    view /= max(np.linalg.norm(view), 1e-9)
     symmetric = cls.shape in ("cylinder", "plate", "cup", "bowl", "sphere")
-    depth_half = 0.5 * min(sx, sy) if symmetric else 0.25 * (sx + sy)
-    best = None
     if symmetric:
         yaws = [0.0]
     else:
@@ -199,8 +213,41 @@ def fit_model(points: np.ndarray, cam_origin: np.ndarray, cls: ObjectClass, supp
         n_turns = 4 if cls.shape == "mug" else 2
         rect = face_heading(points) if cls.shape == "box" else None
         rect = yaw0 if rect is None else rect
-        yaws = [y + k * math.pi / 2 for y in (yaw0, rect) for k in range(n_turns)]
+        yaws = []
+        for y in (y + k * math.pi / 2 for y in (yaw0, rect) for k in range(n_turns)):
+            if all(abs((y - u + math.pi) % (2 * math.pi) - math.pi) > 0.05 for u in yaws):
+                yaws.append(y)  # the same start twice (no box, or faces along PCA) is run once
     lo_m, hi_m = mp.min(axis=0), mp.max(axis=0)
+    rows = np.arange(len(points))
+
+    def step(th: float, t: np.ndarray) -> tuple[float, np.ndarray, np.ndarray, bool]:
+        """One ICP iteration from (th, t): the new (th, t), the distances, converged."""
+        cth, sth = math.cos(th), math.sin(th)
+        R = np.array([[cth, -sth, 0.0], [sth, cth, 0.0], [0.0, 0.0, 1.0]])
+        local = (points - t) @ R  # the cloud in the model's frame (R^T (p - t))
+        cam_m = (cam_origin - t) @ R
+        d, j = tree.query(local, k=4, distance_upper_bound=max_distance)
+        jj = np.minimum(j, n_model - 1)
+        facing = np.einsum("nkj,nkj->nk", mn[jj], cam_m - mp[jj]) > 0
+        ok = np.isfinite(d) & facing
+        first = np.argmax(ok, axis=1)
+        has = ok[rows, first]
+        dist = np.where(has, d[rows, first], np.inf)
+        if has.sum() < 5:
+            return th, t, dist, True
+        matched = mp[jj[rows, first][has]] @ R.T + t
+        dR, dt = kabsch(matched, points[has], planar=True)
+        dth = math.atan2(dR[1, 0], dR[0, 0])
+        t = dR @ t + dt
+        if support is not None:
+            t[2] = base_z  # it stands on the support
+        return th + dth, t, dist, bool(np.linalg.norm(dt) < 1e-4 and abs(dth) < 1e-4)
+
+    def score(dist: np.ndarray) -> tuple[float, float]:
+        rmse = float(np.sqrt(np.mean(np.minimum(dist, max_distance) ** 2)))
+        return float(np.mean(dist < 0.01)) - rmse, rmse  # share of points on the model first, then the residual
+
+    runs = []
     for y0 in yaws:
         th = y0
         # start with the model's faces that look at the camera on the cloud's near extremes
@@ -214,30 +261,24 @@ def fit_model(points: np.ndarray, cam_origin: np.ndarray, cls: ObjectClass, supp
             else:
                 t2 += ax * (s_pts.min() - lo)
         t = np.array([t2[0], t2[1], base_z])
-        for _ in range(iterations):
-            cth, sth = math.cos(th), math.sin(th)
-            R = np.array([[cth, -sth, 0.0], [sth, cth, 0.0], [0.0, 0.0, 1.0]])
-            wp = np.einsum("nj,ij->ni", mp, R) + t  # one thread (see cloud.transform)
-            wn = np.einsum("nj,ij->ni", mn, R)
-            vis = np.einsum("ij,ij->i", wn, cam_origin - wp) > 0
-            tree = cKDTree(wp[vis])
-            d, j = tree.query(points, distance_upper_bound=max_distance)
-            ok = np.isfinite(d)
-            if ok.sum() < 5:
+        dist, done = np.full(len(points), np.inf), False
+        for _ in range(min(probe, iterations)):
+            th, t, dist, done = step(th, t)
+            if done:
                 break
-            dR, dt = kabsch(wp[vis][j[ok]], points[ok], planar=True)
-            th += math.atan2(dR[1, 0], dR[0, 0])
-            t = dR @ t + dt
-            if support is not None:
-                t[2] = base_z  # it stands on the support
-            if np.linalg.norm(dt) < 1e-4 and abs(math.atan2(dR[1, 0], dR[0, 0])) < 1e-4:
+        runs.append([score(dist)[0], th, t, dist, done])
+    # only the most promising starts are iterated to the end
+    runs.sort(key=lambda r: -r[0])
+    for r in runs[:keep]:
+        _, th, t, dist, done = r
+        for _ in range(iterations - probe):
+            if done:
                 break
-        rmse = float(np.sqrt(np.mean(np.minimum(d, max_distance) ** 2)))
-        score = float(np.mean(d < 0.01)) - rmse  # share of points on the model first, then the residual
-        if best is None or score > best[3]:
-            best = (t.copy(), th, rmse, score)
-    assert best is not None
-    t, th, rmse, _ = best
+            th, t, dist, done = step(th, t)
+        r[:] = [score(dist)[0], th, t, dist, done]
+    best = max(runs[:keep], key=lambda r: r[0])
+    _, th, t, dist, _ = best
+    rmse = score(dist)[1]
     T = np.eye(4)
     T[:3, :3] = [[math.cos(th), -math.sin(th), 0], [math.sin(th), math.cos(th), 0], [0, 0, 1]]
     T[:3, 3] = t
@@ -256,8 +297,8 @@ def object_pose(label: str, oc: ObjectCloud, T_map_cam: np.ndarray, cls: ObjectC
         position = np.array([p.centroid[0], p.centroid[1], oc.support_height + cls.size[2] / 2])
     elif refine == "icp" and cls is not None and len(oc.points) >= 10:
         T, th, _ = fit_model(oc.points, T_map_cam[:3, 3], cls, oc.support_height, yaw)
-        mp, _ = model_cloud(cls.shape, cls.size)
-        position = T[:3, 3] + T[:3, :3] @ (0.5 * (mp.min(axis=0) + mp.max(axis=0)))  # the model's box centre
+        centre = _model(cls.shape, tuple(float(v) for v in cls.size), 0.01)[3]
+        position = T[:3, 3] + T[:3, :3] @ centre  # the model's box centre
         sx, sy, _ = cls.size
         yaw = fold_yaw(th if sx >= sy else th + math.pi / 2)
     return ObjectPose(label=label, category=cls.category if cls else None, position=[float(v) for v in position],

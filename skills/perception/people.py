@@ -232,7 +232,8 @@ class PeopleDetector:
         for centre, r, blob in heads:
             if taken[blob].mean() > 0.5:  # skin on a body already found (a bare arm): not another person
                 continue
-            parts = self._body(f, labels, adjacency, centre, r, blob, holes)
+            others = [c for c, _, _ in heads if c is not centre]
+            parts = self._body(f, labels, adjacency, centre, r, blob, holes, others)
             taken |= parts.mask
             person = self._describe(f, parts, image.stamp)
             if legs and person.pose == "standing":
@@ -246,17 +247,24 @@ class PeopleDetector:
 
     # -- the body ------------------------------------------------------------------------
     def _body(self, f: _Frame, labels: np.ndarray, adjacency: set, centre: np.ndarray, r: float, blob: np.ndarray,
-              holes: tuple[int, np.ndarray] | None = None) -> PersonParts:
+              holes: tuple[int, np.ndarray] | None = None, others: list[np.ndarray] | None = None) -> PersonParts:
         h0 = float(np.clip(2 * r / 0.13, 1.0, 2.1))
         lying = centre[2] < LYING_HEAD_Z
+        floor = centre[2] - 0.105
+        if lying:
+            mattress = _support_under(f, centre)
+            if mattress is not None:
+                # just above the mattress measured here (its top is 10-15 cm under the head's
+                # centre): a fixed offset from the head cut the lower half of a torso's side away
+                floor = float(np.clip(mattress + 0.012, centre[2] - 0.2, centre[2] - 0.06))
 
         def envelope(xyz: np.ndarray, dark: bool = False) -> np.ndarray:
             if lying:
-                # the body lies on the mattress, whose top is ~12 cm under the head's centre: keep above it
-                # and a lying body is no thicker than the torso (a headboard or a wall reaches higher);
-                # a dark part is no mattress, and its stand-in depth (the head's) drops its side lower
+                # the body lies on the mattress: keep above it, and a lying body is no thicker than
+                # the torso (a headboard or a wall reaches higher); a dark part is no mattress, and
+                # its stand-in depth (the head's) drops its side lower
                 return (np.linalg.norm(xyz - centre, axis=-1) < 1.05 * h0) & (xyz[..., 2] < centre[2] + 0.16) & \
-                       (xyz[..., 2] > centre[2] - (0.25 if dark else 0.105))
+                       (xyz[..., 2] > (centre[2] - 0.25 if dark else floor))
             dxy = np.hypot(xyz[..., 0] - centre[0], xyz[..., 1] - centre[1])
             return (dxy < 0.55 * h0) & (xyz[..., 2] < centre[2] + 0.3 * h0) & (xyz[..., 2] > 0.03)
 
@@ -267,7 +275,23 @@ class PeopleDetector:
         within = np.bincount(labels.ravel(), weights=inside.ravel().astype(float), minlength=n)
         good = (within >= share * total) & (total >= 8)
         good[0] = False
+        if others:
+            # side by side on a couch, one person's envelope holds the next one: a part whose centre
+            # is much nearer another head than this one's is that person's
+            w = f.valid.ravel().astype(float)
+            cnt = np.maximum(np.bincount(labels.ravel(), weights=w, minlength=n), 1.0)
+            cx = np.bincount(labels.ravel(), weights=np.where(f.valid, f.xyz[..., 0], 0.0).ravel(), minlength=n) / cnt
+            cy = np.bincount(labels.ravel(), weights=np.where(f.valid, f.xyz[..., 1], 0.0).ravel(), minlength=n) / cnt
+            own = np.hypot(cx - centre[0], cy - centre[1])
+            for o in others:
+                good &= ~(np.hypot(cx - o[0], cy - o[1]) < 0.7 * own)
         seeds = set(np.unique(labels[blob]).tolist()) - {0}
+        if lying:
+            # a head resting on the mattress can share its part (the shadowed skin fades into the
+            # sheet without a colour step): the parts touching the skin blob itself are its
+            # neighbours too, not only those touching the (mattress-sized) part it is in
+            ring = (cv2.dilate(blob.astype(np.uint8), np.ones((5, 5), np.uint8)) > 0) & ~blob
+            seeds |= set(np.unique(labels[ring]).tolist()) - {0}
         # grow from the head's parts through touching parts that lie inside the envelope
         # a seed part that is not inside (the head touching a pillow of its colour) is not taken
         # whole: the skin blob stands for it, and growth still starts from it
@@ -596,6 +620,24 @@ def _signature(shirt: np.ndarray | None, legs: np.ndarray | None, height: float)
     return [round(v, 4) for v in out] + [round(float(height), 3)]
 
 
+def _support_under(f: _Frame, centre: np.ndarray, radius: float = 1.0) -> float | None:
+    """Height of the surface a lying head rests on: the densest 1 cm layer of the points within
+    ``radius`` around it and 4-35 cm below its centre (the mattress top has more points than the
+    body's flat faces, which lie higher), or None when too little is seen."""
+    x, y, z = f.xyz[..., 0], f.xyz[..., 1], f.xyz[..., 2]
+    with np.errstate(invalid="ignore"):
+        sel = f.valid & (np.hypot(x - centre[0], y - centre[1]) < radius) & (z < centre[2] - 0.04) & (z > centre[2] - 0.35)
+    zs = z[sel]
+    if len(zs) < 200:
+        return None
+    lo = centre[2] - 0.35
+    hist = np.bincount(((zs - lo) / 0.01).astype(np.int64), minlength=32)
+    win = hist + np.concatenate([[0], hist[:-1]]) + np.concatenate([hist[1:], [0]])
+    i = int(np.argmax(win))
+    near = np.abs(zs - (lo + (i + 0.5) * 0.01)) < 0.015
+    return float(np.median(zs[near]))
+
+
 def leg_clusters(scan: LaserScan, gap: float = 0.08, min_width: float = 0.04, max_width: float = 0.25,
                  pair_distance: float = 0.45) -> list[tuple[float, float]]:
     """Centres (map x, y) of leg pairs in a laser scan (Arras et al.'s leg detector, geometric part):
@@ -606,6 +648,7 @@ def leg_clusters(scan: LaserScan, gap: float = 0.08, min_width: float = 0.04, ma
     ok = np.isfinite(r) & (r > scan.range_min) & (r < min(scan.range_max, 6.0))
     if not ok.any():
         return []
+    r = np.where(ok, r, 0.0)  # no return (inf, nan) would turn the whole product NaN-warning; masked below
     pts = np.column_stack([r * np.cos(a), r * np.sin(a), np.zeros_like(r), np.ones_like(r)])
     world = (pts @ scan.pose.T)[:, :2]
     segs: list[list[int]] = []
