@@ -20,6 +20,7 @@ section:
   is ``{"metric", "value", "target", "ok", ...}``.
 
     homebot bench perception [--seeds 100-111] [--robot hsr|msr1] [--jsonl] [--views 2] [--no-open3d]
+                             [--people-seeds 460-519] [--people-path camera|robot|both]
 """
 
 from __future__ import annotations
@@ -473,6 +474,10 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--views-of", default="all", choices=("all", "objects", "handles"),
                     help="which viewpoints to render: the placement locations, the handles, or both (default)")
     ap.add_argument("--no-open3d", action="store_true", help="skip the Open3D comparison")
+    ap.add_argument("--people-seeds", default=None, help="scene seeds of the people section (default: --seeds), e.g. 460-519")
+    ap.add_argument("--people-path", default="camera", choices=("camera", "robot", "both"),
+                    help="people section: the head camera placed at each viewpoint (default), the robot standing "
+                         "there and running detect_people's capture, or both")
     ap.add_argument("--sections", default=None, help="comma-separated sections to run (default: all)")
     ap.add_argument("--jsonl", action="store_true", help="one JSON object per metric row")
     from benchmarks._worlds import add_world_option
@@ -483,10 +488,12 @@ def main(argv: list[str] | None = None) -> int:
     sys.path.insert(0, str(Path(__file__).parent))
     say = (lambda s: print(s, file=sys.stderr)) if args.jsonl else print
     t0 = time.perf_counter()
-    frames = make_frames(parse_seeds(args.seeds), args.robot, args.views, people=not args.no_people, log=say,
-                         handles=args.views_of != "objects", objects=args.views_of != "handles", world=args.world)
-    say(f"{len(frames)} frames in {time.perf_counter() - t0:.0f} s")
     wanted = set(args.sections.split(",")) if args.sections else None
+    frames: list[Frame] = []
+    if wanted is None or wanted - {"people"}:  # the people section makes its own frames
+        frames = make_frames(parse_seeds(args.seeds), args.robot, args.views, people=not args.no_people, log=say,
+                             handles=args.views_of != "objects", objects=args.views_of != "handles", world=args.world)
+        say(f"{len(frames)} frames in {time.perf_counter() - t0:.0f} s")
     for sec in sections():
         short = sec.split(":")[0].removeprefix("_perception_")
         if wanted is not None and short not in wanted:

@@ -42,6 +42,7 @@ class PeopleFrame:
     truth: list[Person]  # world-file people in the scene
     target: str  # whom the camera was aimed at
     seed: int
+    world: World | None = None  # the scene's world (its people in place), to stage it again with a robot
 
 
 def _random_person(rng: np.random.Generator, name: str, room: str, pose, posture: str, seat: str | None) -> Person:  # type: ignore[no-untyped-def]
@@ -150,7 +151,7 @@ def people_frames(world_name: str = "apartment", seeds: list[int] | range = rang
                         depth = DepthNoise().apply(depth, rgb, HEAD_CAMERA.fx, (0.2, 5.0), rng)
                         rgb = RgbNoise().apply(rgb, rng)
                     yield PeopleFrame(RGBDImage(rgb, depth, HEAD_CAMERA, T, 0.0, "head_rgbd_sensor_link"), None,
-                                      list(geo.people), person.name, seed)
+                                      list(geo.people), person.name, seed, world)
             finally:
                 sim.close()
                 with contextlib.suppress(Exception), quiet_stdout():
