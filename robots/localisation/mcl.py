@@ -17,9 +17,12 @@
 * **Global localisation** (AMCL's ``global_localization`` service): particles drawn uniformly
   over the free space with uniform headings; the first scan weighs a large cloud, which is then
   resampled down to a working size.
-* **Scan consistency**: the share of beams whose end points, seen from the estimate, fall within
-  ``inlier_dist`` of a mapped obstacle. It stays high while tracking and collapses when the robot
-  is somewhere else than it believes (kidnapped, or started from a wrong initial pose).
+* **Scan consistency**: of the beams the map can judge, the share whose end points, seen from the
+  estimate, fall within ``inlier_dist`` of a mapped obstacle; beams into unknown space count
+  neither way, rays through a mapped wall count fully against, beams ending short in free space
+  half (:meth:`MonteCarloLocalizer.consistency`). It stays high while tracking, also facing a
+  corner the map never saw, and collapses when the robot is somewhere else than it believes
+  (kidnapped, or started from a wrong initial pose).
 
 ``estimate()`` reports the weighted mean pose and its spread (standard deviations).
 """
@@ -65,6 +68,7 @@ class MonteCarloLocalizer:
         self.inlier_dist = inlier_dist
         self.rng = np.random.default_rng(seed)
         occ = grid.data >= 50
+        self._occ = occ
         dist = ndimage.distance_transform_edt(~occ) * grid.resolution
         # log-likelihood of a beam end point per cell; outside the map counts as random noise only
         self._logp = np.log(z_hit * np.exp(-0.5 * (dist / sigma_hit) ** 2) + z_rand / range_max).astype(np.float32)
@@ -90,9 +94,16 @@ class MonteCarloLocalizer:
         self.w[:] = 1.0 / self.n
         self._pending_update = True
 
-    def initialise_global(self, particles: int = 40000) -> None:
+    def initialise_global(self, particles: int = 40000, keep: tuple[float, float, float] | None = None,
+                          keep_share: float = 0.1, keep_std: tuple[float, float] = (0.25, 0.25)) -> None:
         """Particles uniformly over the free space the robot fits in, headings uniform (AMCL's
-        ``global_localization``); the next update weighs them all."""
+        ``global_localization``); the next update weighs them all.
+
+        ``keep``: the pose believed until now. A share ``keep_share`` of the cloud is drawn
+        around it (``keep_std`` metres, radians) instead, as augmented MCL keeps its old particles
+        beside the random ones it injects (Thrun, Burgard, Fox, table 8.3): if the robot was not
+        really moved (a view the map explains badly, a crowd), the old pose wins the first
+        updates; if it was kidnapped, the old pose explains nothing and the uniform part wins."""
         rows, cols = np.nonzero(self._standable if self._standable.any() else self._free)
         if rows.size == 0:
             raise ValueError("the map has no free space to localise in")
@@ -103,6 +114,11 @@ class MonteCarloLocalizer:
         self.p[:, 0] = x + self.rng.uniform(-0.5, 0.5, self.n) * res
         self.p[:, 1] = y + self.rng.uniform(-0.5, 0.5, self.n) * res
         self.p[:, 2] = self.rng.uniform(-math.pi, math.pi, self.n)
+        if keep is not None:
+            k = int(round(keep_share * self.n))
+            self.p[:k, 0] = keep[0] + self.rng.normal(0, keep_std[0], k)
+            self.p[:k, 1] = keep[1] + self.rng.normal(0, keep_std[0], k)
+            self.p[:k, 2] = _wrap(keep[2] + self.rng.normal(0, keep_std[1], k))
         self.w[:] = 1.0 / self.n
         self._pending_update = True
 
@@ -242,13 +258,30 @@ class MonteCarloLocalizer:
         total = w.sum()
         self.w = w / total if total > 0 else np.full(self.n, 1.0 / self.n)
         if self.n > self.n_track or 1.0 / np.sum(self.w**2) < self.n / 2:
-            self._resample(min(self.n, max(self.n_track, self.n // 4)) if self.n > self.n_track else self.n)
+            # a global cloud shrinks by half per update, not faster: several views (the robot turns)
+            # must agree before it is down to a tracking cloud on one place
+            self._resample(min(self.n, max(self.n_track, self.n // 2)) if self.n > self.n_track else self.n)
         return True
 
     def consistency(self, ranges: np.ndarray, angles: np.ndarray, sensor_offset: tuple[float, float, float],
                     pose: tuple[float, float, float] | None = None) -> float:
-        """Share (0..1) of the finite beams whose end points, seen from ``pose`` (default: the
-        estimate), lie within ``inlier_dist`` of a mapped obstacle; 1.0 when no beam hit."""
+        """How far the scan, seen from ``pose`` (default: the estimate), agrees with the map (0..1).
+
+        Each beam is one of:
+
+        * **explained**: its end point lies within ``inlier_dist`` of a mapped obstacle;
+        * **contradicting**: its ray crosses a mapped obstacle more than ``inlier_dist`` before its
+          end (the laser saw through a wall the map has: the robot is not where it believes);
+        * **short**: it ends in mapped free space away from any obstacle: something the map does
+          not have stands there (a person, a chair moved, an open door leaf) or the pose is wrong,
+          so it counts half against the estimate;
+        * **unmapped**: it ends in unknown space (or off the map) without crossing a mapped
+          obstacle: the map says nothing there (the room's corner the builder never saw, the view
+          out of an open door), so it counts neither way.
+
+        The measure is explained / (explained + contradicting + short / 2); 1.0 when fewer than
+        ten beams count (nothing to judge by). A tracking robot facing unmapped space keeps a
+        high value; a kidnapped one sees its rays cross walls and end in free space."""
         bx, by = self._beams(ranges, angles, sensor_offset, self.beams)
         if bx.size == 0:
             return 1.0
@@ -256,9 +289,46 @@ class MonteCarloLocalizer:
             e = self.estimate()
             pose = (e.x, e.y, e.yaw)
         row, col, inside = self._cells(np.array([pose], float), bx, by)
+        row, col, inside = row[0], col[0], inside[0]
         d = np.full(row.shape, np.inf)
         d[inside] = self.distance[row[inside], col[inside]]
-        return float(np.mean(d <= self.inlier_dist))
+        explained = d <= self.inlier_dist
+        known = np.zeros(row.shape, dtype=bool)
+        known[inside] = self.grid.data[row[inside], col[inside]] != -1
+        through = self._crosses_obstacle(pose, sensor_offset, bx, by)
+        contradicting = ~explained & through
+        short = ~explained & ~through & known
+        counted = int(explained.sum() + contradicting.sum() + short.sum())
+        if counted < 10:
+            return 1.0
+        return float(explained.sum() / (explained.sum() + contradicting.sum() + 0.5 * short.sum()))
+
+    def _crosses_obstacle(self, pose: tuple[float, float, float], sensor_offset: tuple[float, float, float],
+                          bx: np.ndarray, by: np.ndarray) -> np.ndarray:
+        """Per beam (end points ``bx, by`` in the base frame): does the ray from the sensor pass
+        through a mapped obstacle more than ``inlier_dist`` before its end point?"""
+        x, y, th = pose
+        c, s = math.cos(th), math.sin(th)
+        sx, sy = x + c * sensor_offset[0] - s * sensor_offset[1], y + s * sensor_offset[0] + c * sensor_offset[1]
+        ex, ey = x + c * bx - s * by, y + s * bx + c * by
+        length = np.hypot(ex - sx, ey - sy)
+        reach = length - self.inlier_dist
+        step = 0.5 * self.grid.resolution
+        m = int(np.ceil(max(float(reach.max(initial=0.0)), 0.0) / step)) + 1
+        t = np.arange(m) * step
+        frac = t[None, :] / np.maximum(length[:, None], 1e-9)
+        px = sx + frac * (ex - sx)[:, None]
+        py = sy + frac * (ey - sy)[:, None]
+        valid = t[None, :] < reach[:, None]
+        ox, oy, _ = self.grid.origin
+        res = self.grid.resolution
+        col = np.floor((px - ox) / res).astype(np.int64)
+        row = np.floor((py - oy) / res).astype(np.int64)
+        h, w = self._occ.shape
+        ok = valid & (row >= 0) & (row < h) & (col >= 0) & (col < w)
+        hit = np.zeros(px.shape, dtype=bool)
+        hit[ok] = self._occ[row[ok], col[ok]]
+        return hit.any(axis=1)
 
     def _resample(self, n: int | None = None) -> None:
         """Low-variance resampling (to ``n`` particles), plus a little roughening so the cloud

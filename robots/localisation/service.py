@@ -47,13 +47,13 @@ class LocaliserConfig:
     """Updates taken at rest after the base stops."""
     check_period: float = 0.5
     """Seconds between consistency checks while standing."""
-    lost_consistency: float = 0.45
+    lost_consistency: float = 0.55
     lost_after: float = 1.0
     lost_std_xy: float = 0.5
     converged_std_xy: float = 0.08
     converged_std_yaw: float = 0.08
     converged_consistency: float = 0.7
-    converged_updates: int = 3
+    converged_updates: int = 5
 
 
 class Localiser:
@@ -102,11 +102,14 @@ class Localiser:
             self.state = TRACKING
             self._rest_left = self.cfg.rest_updates
 
-    def global_localisation(self) -> None:
-        """Forget the pose: particles over the whole free space (amcl's ``global_localization``)."""
+    def global_localisation(self, keep_estimate: bool = False) -> None:
+        """Forget the pose: particles over the whole free space (amcl's ``global_localization``).
+        ``keep_estimate`` (the service's own recovery when the scans stop agreeing): a share of
+        the cloud stays around the estimate (:meth:`MonteCarloLocalizer.initialise_global`)."""
         if self.mcl is None:
             return
-        self.mcl.initialise_global(self.cfg.global_particles)
+        e = self.mcl.estimate()
+        self.mcl.initialise_global(self.cfg.global_particles, keep=(e.x, e.y, e.yaw) if keep_estimate else None)
         self.mcl.roughening = (0.02, 0.02)
         self.state = LOCALISING
         self._converged = 0
@@ -166,7 +169,7 @@ class Localiser:
         self._low_since = (self._low_since if self._low_since is not None else now) if low else None
         if e.std_xy > cfg.lost_std_xy or (self._low_since is not None and now - self._low_since >= cfg.lost_after):
             self.relocalisations += 1
-            self.global_localisation()
+            self.global_localisation(keep_estimate=True)
 
     def _dead_reckon(self) -> None:
         o0 = self._odom_at_init or Pose2D()

@@ -90,3 +90,27 @@ def test_without_a_map_it_dead_reckons():
     loc.step(0.1, Pose2D(11.0, 0.0, 0.0), scan=lambda: pytest.fail("no map: no scan needed"))
     assert np.allclose([loc.pose.x, loc.pose.y, loc.pose.yaw], [1.0, 3.0, math.pi / 2])
     assert loc.status.state == "dead_reckoning" and loc.status.ok
+
+
+def test_unmapped_space_is_no_evidence_against_the_estimate(flat_map):
+    """Beams into space the map never saw (here: the whole east room) count neither way, so a
+    robot at its true pose looking through the doorway stays consistent; seen from a wrong pose
+    the same scan's rays cross mapped walls and end in free space, and the measure collapses."""
+    from robots.localisation.grid import OccupancyGrid
+
+    data = flat_map.data.copy()
+    _, c = flat_map.world_to_cell(3.2, 0.0)
+    data[:, c:] = -1  # the builder never entered the east room
+    half = OccupancyGrid(data, flat_map.resolution, flat_map.origin)
+    world = FakeWorld(two_rooms(), 0.02, (2.0, 2.0, 0.0), seed=3, localiser_map=half)
+    s = world.robot.lidar.scan()
+    mcl = MonteCarloLocalizer(half, seed=0)
+    offset = world.base.localiser.offset
+    assert mcl.consistency(s.ranges, s.angles, offset, (2.0, 2.0, 0.0)) > 0.9
+    # the same beams judged the old way (end point near a mapped obstacle, else not explained)
+    bx, by = mcl._beams(s.ranges, s.angles, offset, mcl.beams)
+    row, col, inside = mcl._cells(np.array([(2.0, 2.0, 0.0)]), bx, by)
+    d = np.where(inside[0], mcl.distance[np.clip(row[0], 0, data.shape[0] - 1), np.clip(col[0], 0, data.shape[1] - 1)], np.inf)
+    assert np.mean(d <= mcl.inlier_dist) < 0.8, "the scan should look into the unmapped room"
+    for wrong in ((1.0, 1.0, 0.0), (2.0, 3.0, 0.5), (1.5, 2.0, 1.2)):
+        assert mcl.consistency(s.ranges, s.angles, offset, wrong) < 0.55, wrong
