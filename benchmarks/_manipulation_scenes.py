@@ -199,3 +199,60 @@ def perceive_pipeline(b, name: str):  # type: ignore[no-untyped-def]
     o = min(mine, key=lambda o: float(np.hypot(o.position[0] - hint[0], o.position[1] - hint[1])))
     surf = seen[1] if seen is not None else None
     return o, surf, "pipeline"
+
+
+# -- hand-over scenes ----------------------------------------------------------------------------
+
+HAND_OBJECTS = ["apple", "orange", "cola", "soap", "candle", "lemon"]
+"""What people hand to the robot and take from it (one hand, 5-10 cm across, 0.1 kg or more:
+take_from_person knows an arrival by its weight, 0.5 N by default; a 30 g sponge is below it)."""
+
+
+@dataclass
+class HandScene:
+    path: Path
+    object: str
+    person: str
+    stance: tuple[float, float, float]
+    """Where the person stands (x, y, yaw): what the robot is told (``Person.position``)."""
+
+
+def hand_scene(kind: str, robot: str, seed: int, out_dir: Path | None = None) -> HandScene:
+    """One room with a person standing at a seeded spot and facing, give or take 30 degrees, a
+    robot that starts 1.3-2.2 m away facing them give or take 20 degrees; the object (seeded)
+    on a small table beside the person (the person picks it up to hand it over; for ``hand_over``
+    it is put in the robot's hand before the run)."""
+    rng = np.random.default_rng([seed, sum(map(ord, kind)), sum(map(ord, robot))])
+    lib = _library()
+    name = str(rng.choice(HAND_OBJECTS))
+    px, py = 3.0 + float(rng.uniform(-0.4, 0.4)), 3.0 + float(rng.uniform(-0.4, 0.4))
+    bearing = float(rng.uniform(-math.pi, math.pi))  # from the person to the robot
+    dist = float(rng.uniform(1.3, 2.2))
+    rx, ry = px + dist * math.cos(bearing), py + dist * math.sin(bearing)
+    # keep the robot inside the room (0.5 m off the walls): pull it toward the person if needed
+    rx, ry = min(max(rx, 0.6), 5.4), min(max(ry, 0.6), 5.4)
+    face_robot = math.degrees(math.atan2(ry - py, rx - px))
+    pyaw = face_robot + float(rng.uniform(-30, 30))
+    ryaw = math.degrees(math.atan2(py - ry, px - rx)) + float(rng.uniform(-20, 20))
+    side = np.array([math.cos(math.radians(pyaw + 90)), math.sin(math.radians(pyaw + 90))]) * 0.6
+    tx, ty = px + float(side[0]), py + float(side[1])
+    doc = {
+        "rooms": ["room"],
+        "locations": [{"name": "side table", "room": "room", "placement": True}],
+        "names": ["Robin"],
+        "categories": [{"singular": c, "plural": c} for c in sorted({lib[name].category})],
+        "objects": [{"name": name, "category": lib[name].category}],
+        "robot_start": [round(rx, 3), round(ry, 3), round(ryaw, 1)],
+        "floorplan": {"wall_height": 2.2, "wall_thickness": 0.1, "rooms": {"room": {"min": [0.0, 0.0], "max": [6.0, 6.0]}}, "doorways": []},
+        "furniture": [{"name": "side table", "kind": "table", "room": "room", "pose": [round(tx, 3), round(ty, 3), round(pyaw, 1)],
+                       "size": [0.4, 0.4, 0.6], "approach": [round(tx + 0.8 * math.cos(math.radians(pyaw)), 3),
+                                                             round(ty + 0.8 * math.sin(math.radians(pyaw)), 3), round(pyaw + 180.0, 1)]}],
+        "placements": [{"object": name, "location": "side table", "at": [0.0, 0.0], "jitter": 0.0}],
+        "people": [{"name": "Robin", "room": "room", "pose": [round(px, 3), round(py, 3), round(pyaw, 1)]}],
+        "object_library": str(LIBRARY),
+    }
+    out = Path(out_dir) if out_dir else Path(tempfile.mkdtemp(prefix="homebot-hand-"))
+    out.mkdir(parents=True, exist_ok=True)
+    path = out / f"{kind}_{robot}_{seed}.yaml"
+    path.write_text(yaml.safe_dump(doc, sort_keys=False), encoding="utf-8")
+    return HandScene(path, name, "Robin", (round(px, 3), round(py, 3), math.radians(round(pyaw, 1))))

@@ -35,8 +35,10 @@ from _manipulation_scenes import scene
 
 PICKS = ("high_horizontal", "high_vertical", "medium_straight", "low_horizontal", "low_vertical", "suction")
 WHOLE_BODY = ("door", "drawer", "fridge")
+HANDS = ("hand_over", "take")
 VERBOSE = False
-TARGETS = {**{m: 0.95 for m in PICKS}, "place": 0.95, "door": 0.90, "drawer": 0.90, "fridge": 0.90, "home_pick": 0.95}
+TARGETS = {**{m: 0.95 for m in PICKS}, "place": 0.95, "door": 0.90, "drawer": 0.90, "fridge": 0.90, "home_pick": 0.95,
+           "hand_over": 0.95, "take": 0.95}
 WORLD: str | None = None
 """--world: episodes ``home_pick`` in that home instead of the one-room scenes."""
 
@@ -49,7 +51,7 @@ def _seeds(text: str) -> list[int]:
     return out
 
 
-def run_skill(b, skill: str, params: dict, inputs: dict, max_time: float = 150.0):  # type: ignore[no-untyped-def]
+def run_skill(b, skill: str, params: dict, inputs: dict, max_time: float = 150.0, hooks: tuple = ()):  # type: ignore[no-untyped-def]
     from engine.blackboard import Blackboard
     from engine.clock import SimClock
     from engine.node import SkillNode
@@ -60,7 +62,7 @@ def run_skill(b, skill: str, params: dict, inputs: dict, max_time: float = 150.0
         bb.set(k, v)
     logs: list[str] = []
     r = Runner(SkillNode(skill, params), backend=b, clock=SimClock(0.05), blackboard=bb, max_time=max_time,
-               log=lambda path, msg: logs.append(msg))
+               log=lambda path, msg: logs.append(msg), hooks=list(hooks))
     res = r.run()
     return res.outcome, r.clock.now(), logs, res.blackboard
 
@@ -270,8 +272,51 @@ def home_pick_episode(motion: str, robot: str, seed: int) -> dict:
         b.close()
 
 
+def hand_episode(kind: str, robot: str, seed: int) -> dict:
+    """A person in a seeded room (``_manipulation_scenes.hand_scene``) and a simulated hand
+    (``sim.people_hands``). ``take``: the person holds the object out and puts it in the robot's
+    open hand (take_from_person); success: the skill said so and the object is in the gripper, off
+    the floor (truth). ``hand_over``: the object is staged in the robot's hand; the robot holds it
+    out, the person grips and pulls, the wrist feels it (hand_over); success: the skill said so
+    and the object is in the person's hand, not the gripper (truth). The robot is told where the
+    person stands (``Person.position``), as a task would be after finding them."""
+    from _manipulation_scenes import hand_scene
+
+    from sim.backend import SimBackend
+    from sim.people_hands import PersonHand, stage_in_hand
+    from skills.perception.models import Person
+
+    sc = hand_scene(kind, robot, seed)
+    b = SimBackend(robot, world=sc.path, seed=seed, echo=None, people=True)
+    try:
+        hand = PersonHand(b, sc.person)
+        person = Person(position=[sc.stance[0], sc.stance[1], 1.2])
+        if kind == "take":
+            hand.give(sc.object)
+            out, t, logs, _ = run_skill(b, "take_from_person", {"what": sc.object}, {"person": person}, hooks=(hand.hook,))
+            for _ in range(10):
+                b.step(0.05)
+            held = _held(b, sc.object)
+            z = float(b.oracle.object_pose(sc.object)[2, 3])
+            ok = out == "succeeded" and held and z > 0.3
+            return _judged(out, t, logs, ok, object=sc.object, held=held, z=round(z, 3), person=hand.events)
+        if not stage_in_hand(b, sc.object):
+            return {"outcome": "not_staged", "success": False, "time": 0.0, "object": sc.object,
+                    "reason": "staging could not put the object in the robot's hand"}
+        hand.take()
+        out, t, logs, _ = run_skill(b, "hand_over", {}, {"person": person}, hooks=(hand.hook,))
+        for _ in range(20):
+            hand.step(b.time)
+            b.step(0.05)
+        given = hand.holds(sc.object) and not _held(b, sc.object)
+        ok = out == "succeeded" and given
+        return _judged(out, t, logs, ok, object=sc.object, in_person_hand=given, person=hand.events)
+    finally:
+        b.close()
+
+
 EPISODES = {**{m: pick_episode for m in PICKS}, "place": place_episode, "door": door_episode, "drawer": drawer_episode,
-            "fridge": fridge_episode, "home_pick": home_pick_episode}
+            "fridge": fridge_episode, "hand_over": hand_episode, "take": hand_episode, "home_pick": home_pick_episode}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -279,7 +324,7 @@ def main(argv: list[str] | None = None) -> int:
                                  epilog="example: homebot bench manipulation --robot hsr --seeds 100-104 --only high_horizontal")
     ap.add_argument("--robot", choices=["hsr", "msr1"], default="hsr")
     ap.add_argument("--seeds", default="100-149", help="seed range, e.g. 100-149 or 1,5,9 (tune on 0-19, report others)")
-    ap.add_argument("--only", default="", help="comma-separated subset of: " + ", ".join(list(PICKS) + ["place"] + list(WHOLE_BODY)))
+    ap.add_argument("--only", default="", help="comma-separated subset of: " + ", ".join(list(PICKS) + ["place"] + list(WHOLE_BODY) + list(HANDS)))
     ap.add_argument("--jsonl", action="store_true", help="one JSON line per episode and per summary row")
     ap.add_argument("--log", action="store_true", help="add each episode's skill log to its JSON line")
     ap.add_argument("--perception", choices=["pipeline", "depth"], default="pipeline",
