@@ -1,16 +1,31 @@
-"""Cost of recording: a mission's wall time without and with ``--mcap`` (camera images at 5 Hz).
+"""Cost of recording: a mission's wall time and CPU seconds without and with ``--mcap`` (camera
+images at 5 Hz), on the smoke mission and on a longer one.
 
-For each seed, ``missions/smoke.yaml`` runs on the sim backend twice in one process - once plain,
-once recording everything (``/tf`` every link, ``/scan``, ``/map``, ``/camera/color``,
-``/camera/depth`` and ``/camera/calibration`` at ``--image-hz``, states, log) to an MCAP file - in alternating order so the
-machine's load hits both alike. Each pair is judged from the world's truth: the recorded run must
-end with the robot where the plain run left it (``backend.oracle``), i.e. recording changed
-nothing the robot did. Prints both wall times, the overhead, and the target (issue 12: <= 10 %),
-and the main process's CPU seconds (the images are rendered and encoded by a worker process with
-its own copy of the world, sim/render_worker.py: on a loaded machine wall time hides who paid).
+Each *pair* runs one mission on the sim backend twice in this process - plain, and recording
+everything ``homebot run --mcap`` records (``/tf`` every link, ``/truth/tf``, ``/scan``, ``/map``,
+``/camera/color``, ``/camera/depth`` and ``/camera/calibration`` at ``--image-hz``, the states,
+the log) - the order alternating from pair to pair, with ``--repeats`` pairs per seed, so the
+load of a shared machine falls on both alike. A run is timed as ``homebot run`` spends it after
+its imports: build the backend, tick the mission to its end, close the recording (its last
+frames included) and the backend. The recorded run is prepared as the CLI prepares it
+(``engine.recording.prepare``: the render workers' zygote, forked once per process before any GL
+context exists; its fork time is added to every recorded run).
+
+Each pair is judged from the world's truth: the recorded run must end with the robot where the
+plain run left it (``backend.oracle``) after the same simulated time, i.e. recording changed
+nothing the robot did. Printed per mission: the wall-time overhead of the sums (the target,
+issue 12: <= 10 %) with the spread of the pairs (min / median / max), and the CPU seconds of
+the main process (its threads included) and of the render worker (its own process; its start,
+i.e. building its copy of the world, shown apart). On a loaded machine wall time tracks total
+CPU; on an idle two-core machine the worker runs beside the mission on the other core.
+
+Missions: ``smoke`` (missions/smoke.yaml, 11.65 s simulated, the issue's example) and ``tour2``
+(the first two legs of missions/tour.yaml: open the bedroom door, drive to the desk, then to
+the hallway cabinet; navigation with the localiser, about 40 s simulated).
 
   homebot bench recording_cost --seeds 0-1
-  homebot bench recording_cost --seeds 0-0 --image-hz 2
+  homebot bench recording_cost --seeds 0-0 --repeats 3 --missions smoke
+  homebot bench recording_cost --seeds 0-0 --missions tour2 --image-hz 2
   homebot bench recording_cost --seeds 0-0 --image-scale 1     # full-size 640x480 images
 """
 
@@ -18,12 +33,15 @@ from __future__ import annotations
 
 import argparse
 import math
+import statistics
 import tempfile
 import time
 from pathlib import Path
+from typing import Any
 
 ROOT = Path(__file__).resolve().parents[1]
 TARGET = 0.10
+MISSIONS = ("smoke", "tour2")
 
 
 def parse_seeds(text: str) -> list[int]:
@@ -34,71 +52,142 @@ def parse_seeds(text: str) -> list[int]:
     return list(range(lo, hi + 1))
 
 
-def one(seed: int, mcap: Path | None, image_hz: float, image_scale: float = 0.5) -> dict:
+def mission_file(name: str, tmp: Path) -> Path:
+    """The mission file of a benchmark mission name (``tourN``: the tour's first N legs)."""
+    if name == "smoke":
+        return ROOT / "missions" / "smoke.yaml"
+    if name.startswith("tour") and name[4:].isdigit():
+        import yaml
+
+        legs = int(name[4:])
+        doc = yaml.safe_load((ROOT / "missions" / "tour.yaml").read_text())
+        seq = doc["states"]["legs"]["sequence"]
+        doc["states"]["legs"]["sequence"] = seq[: 2 * legs]  # each leg: navigate, then at_NN wait
+        doc["name"] = f"tour{legs}"
+        out = tmp / f"{name}.yaml"
+        out.write_text(yaml.safe_dump(doc, sort_keys=False))
+        return out
+    raise SystemExit(f"unknown mission {name!r}: choose from smoke, tourN (e.g. tour2)")
+
+
+def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scale: float, fork_s: float) -> dict[str, Any]:
+    """One run, timed from building the backend to closing it."""
     from engine.dsl.mission import global_blackboard, load, root_node
     from engine.runner import Runner
     from sim.backend import SimBackend
 
+    mf = load(mission)
+    t0, c0 = time.perf_counter(), time.process_time()
+    if mcap is not None:
+        from engine.recording import prepare
+
+        prepare()  # as `homebot run --mcap` does before building its backend
     backend = SimBackend("hsr", world="apartment", seed=seed, echo=None)
-    mf = load(ROOT / "missions" / "smoke.yaml")
-    runner = Runner(root_node(mf), backend=backend, blackboard=global_blackboard(mf), max_time=120.0)
+    built = time.perf_counter()
+    runner = Runner(root_node(mf), backend=backend, blackboard=global_blackboard(mf), max_time=300.0)
     rec = None
     if mcap is not None:
         from engine.recording import Recorder, attach
 
         rec = attach(runner, Recorder(mcap, image_hz=image_hz, image_scale=image_scale), backend)
-    t0, c0 = time.perf_counter(), time.process_time()
     result = runner.run()
     if rec is not None:
         rec.close()
-    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     p = backend.oracle.robot_pose()
+    backend.close()
+    wall, cpu = time.perf_counter() - t0 + (fork_s if mcap is not None else 0.0), time.process_time() - c0
     counts = dict(rec.counts) if rec is not None else {}
     workers = [getattr(c, "worker", None) for c in (rec.collectors if rec is not None else [])]
-    worker_cpu = sum(w.cpu or 0.0 for w in workers if w is not None)
-    worker_start = sum(w.startup_cpu or 0.0 for w in workers if w is not None)
-    backend.close()
-    return {"wall": wall, "cpu": cpu, "worker_cpu": worker_cpu, "worker_start": worker_start, "sim": result.time, "ok": result.succeeded, "pose": (p.x, p.y, p.yaw), "counts": counts}
+    workers = [w for w in workers if w is not None]
+    return {"wall": wall, "build": built - t0, "cpu": cpu, "worker_cpu": sum(w.cpu or 0.0 for w in workers),
+            "worker_start": sum(w.startup_cpu or 0.0 for w in workers),
+            "phases": {k: sum(w.phases.get(k, 0) for w in workers) for k in ("pose", "render", "noise", "encode", "scan",
+                                                                              "images", "scans")},
+            "started": ",".join(str(w.started) for w in workers) or "-",
+            "errors": [w.error for w in workers if w.error], "sim": result.time, "ok": result.succeeded,
+            "pose": (p.x, p.y, p.yaw), "counts": counts}
+
+
+def spread(values: list[float]) -> str:
+    return (f"min {100 * min(values):+.1f} %, median {100 * statistics.median(values):+.1f} %, "
+            f"max {100 * max(values):+.1f} %")
+
+
+def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argparse.Namespace, tmp: Path,
+            fork_s: float) -> dict[str, Any]:
+    pairs: list[tuple[dict[str, Any], dict[str, Any]]] = []
+    same = 0
+    k = 0
+    for seed in seeds:
+        for r in range(repeats):
+            path = tmp / f"{name}_s{seed}_{r}.mcap"
+            order = [None, path] if k % 2 == 0 else [path, None]
+            k += 1
+            runs = {("rec" if m else "plain"): one(mission, seed, m, args.image_hz, args.image_scale, fork_s)
+                    for m in order}
+            plain, rec = runs["plain"], runs["rec"]
+            d = math.dist(plain["pose"][:2], rec["pose"][:2])
+            unchanged = d < 1e-9 and plain["ok"] == rec["ok"] and abs(plain["sim"] - rec["sim"]) < 1e-9
+            same += unchanged
+            pairs.append((plain, rec))
+            print(f"{name} seed {seed} #{r + 1} ({'plain first' if order[0] is None else 'recorded first'}): "
+                  f"wall {plain['wall']:.2f} -> {rec['wall']:.2f} s ({100 * (rec['wall'] / plain['wall'] - 1):+.1f} %); "
+                  f"CPU main {plain['cpu']:.2f} -> {rec['cpu']:.2f} s, render worker {rec['worker_cpu']:.2f} s "
+                  f"({rec['worker_start']:.2f} s of it its start, {rec['started']}); {rec['sim']:.2f} s simulated, "
+                  f"{rec['counts'].get('/camera/color', 0)} images, {path.stat().st_size / 1e6:.1f} MB; "
+                  f"unchanged by recording: {'yes' if unchanged else f'NO ({d:.6f} m apart)'}"
+                  + (f"; worker: {'; '.join(rec['errors'])}" if rec["errors"] else ""), flush=True)
+            ph = rec["phases"]
+            if ph["images"]:
+                print(f"   render worker per image: pose {1e3 * ph['pose'] / ph['images']:.1f} ms (all captures), "
+                      f"render {1e3 * ph['render'] / ph['images']:.1f}, noise {1e3 * ph['noise'] / ph['images']:.1f}, "
+                      f"encode {1e3 * ph['encode'] / ph['images']:.1f}; per scan {1e3 * ph['scan'] / max(1, ph['scans']):.1f} ms "
+                      f"({ph['scans']} scans cast)", flush=True)
+    plain_wall = sum(p["wall"] for p, _ in pairs)
+    rec_wall = sum(r["wall"] for _, r in pairs)
+    plain_cpu = sum(p["cpu"] for p, _ in pairs)
+    rec_cpu = sum(r["cpu"] for _, r in pairs)
+    worker = sum(r["worker_cpu"] for _, r in pairs)
+    overhead = rec_wall / plain_wall - 1
+    cpu_overhead = (rec_cpu + worker) / plain_cpu - 1
+    verdict = "meets" if overhead <= TARGET else "MISSES"
+    print(f"== {name}: {len(pairs)} pair(s), {pairs[0][0]['sim']:.1f} s simulated each: wall plain {plain_wall:.2f} s, "
+          f"recording {rec_wall:.2f} s, overhead {100 * overhead:+.1f} % (target <= {100 * TARGET:.0f} %: {verdict}); "
+          f"pairs {spread([r['wall'] / p['wall'] - 1 for p, r in pairs])}", flush=True)
+    print(f"   CPU seconds: main plain {plain_cpu:.2f}, recording {rec_cpu:.2f} ({100 * (rec_cpu / plain_cpu - 1):+.1f} %) "
+          f"+ render worker {worker:.2f} = {100 * cpu_overhead:+.1f} % total; runs unchanged by recording: "
+          f"{same}/{len(pairs)}", flush=True)
+    return {"overhead": overhead, "cpu_overhead": cpu_overhead, "same": same, "pairs": len(pairs)}
 
 
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--seeds", default="0-1", help="seed range A-B (default 0-1)")
+    ap.add_argument("--repeats", type=int, default=1, help="pairs per seed and mission (default 1)")
+    ap.add_argument("--missions", default=",".join(MISSIONS),
+                    help="comma-separated: smoke, tourN (the tour's first N legs); default smoke,tour2")
     ap.add_argument("--image-hz", type=float, default=5.0, help="camera image rate of the recording (default 5)")
     ap.add_argument("--image-scale", type=float, default=0.5,
                     help="recorded image size relative to the camera's (default 0.5, as `homebot run --mcap`)")
     args = ap.parse_args(argv)
-    plain_total = rec_total = plain_cpu = rec_cpu = worker_cpu = 0.0
-    same = 0
+    if args.repeats < 1:
+        raise SystemExit("--repeats must be 1 or more")
     seeds = parse_seeds(args.seeds)
+    from sim.render_worker import prefork
+
+    t0 = time.perf_counter()
+    forked = prefork()  # what `homebot run --mcap` does once, before its backend
+    fork_s = time.perf_counter() - t0
+    print(f"render workers: {'forked from a zygote (its fork took ' + f'{1e3 * fork_s:.1f} ms, added to every recorded run)' if forked else 'spawned (no zygote: a GL driver is loaded or no fork)'}",
+          flush=True)
+    results = {}
     with tempfile.TemporaryDirectory() as tmp:
-        for i, seed in enumerate(seeds):
-            path = Path(tmp) / f"s{seed}.mcap"
-            order = [None, path] if i % 2 == 0 else [path, None]
-            runs = {("rec" if m else "plain"): one(seed, m, args.image_hz, args.image_scale) for m in order}
-            plain, rec = runs["plain"], runs["rec"]
-            d = math.dist(plain["pose"][:2], rec["pose"][:2])
-            unchanged = d < 1e-6 and plain["ok"] == rec["ok"] and abs(plain["sim"] - rec["sim"]) < 1e-9
-            same += unchanged
-            plain_total += plain["wall"]
-            rec_total += rec["wall"]
-            plain_cpu += plain["cpu"]
-            rec_cpu += rec["cpu"]
-            worker_cpu += rec["worker_cpu"]
-            images = rec["counts"].get("/camera/color", 0)
-            print(f"seed {seed}: plain {plain['wall']:.2f} s, recording {rec['wall']:.2f} s "
-                  f"(+{100 * (rec['wall'] / plain['wall'] - 1):.1f} %); main-process CPU {plain['cpu']:.2f} s plain, "
-                  f"{rec['cpu']:.2f} s recording, render worker {rec['worker_cpu']:.2f} s ({rec['worker_start']:.2f} s of it its start); {rec['sim']:.2f} s simulated, {images} images, "
-                  f"{path.stat().st_size / 1e6:.1f} MB; same end pose as without recording: "
-                  f"{'yes' if unchanged else f'NO ({d:.4f} m apart)'}", flush=True)
-    overhead = rec_total / plain_total - 1
-    verdict = "meets" if overhead <= TARGET else "MISSES"
-    print(f"recording cost over {len(seeds)} seed(s) at {args.image_hz:g} Hz images (scale {args.image_scale:g}): plain {plain_total:.2f} s, "
-          f"recording {rec_total:.2f} s, overhead {100 * overhead:.1f} % (target <= {100 * TARGET:.0f} %: {verdict}); "
-          f"runs unchanged by recording: {same}/{len(seeds)}; main-process CPU: plain {plain_cpu:.2f} s, "
-          f"recording {rec_cpu:.2f} s (+{100 * (rec_cpu / plain_cpu - 1):.1f} %); render worker {worker_cpu:.2f} s "
-          f"(its own process: on a free core it keeps pace when it needs less CPU than the run)")
-    return 0
+        for name in [m.strip() for m in args.missions.split(",") if m.strip()]:
+            results[name] = measure(name, mission_file(name, Path(tmp)), seeds, args.repeats, args, Path(tmp), fork_s)
+    print(f"recording cost at {args.image_hz:g} Hz images (scale {args.image_scale:g}): " + "; ".join(
+        f"{n} {100 * r['overhead']:+.1f} % wall, {100 * r['cpu_overhead']:+.1f} % CPU" for n, r in results.items())
+        + f" (target <= {100 * TARGET:.0f} % wall on each)")
+    return 0 if all(r["same"] == r["pairs"] for r in results.values()) else 1
 
 
 if __name__ == "__main__":

@@ -16,6 +16,14 @@ from typing import Any
 from robots.recording import TF_HZ
 
 
+def prepare() -> None:
+    """A recording is coming (``engine.recording.prepare``, before the backend is built): fork the
+    render workers' zygote while this process has no GL context (:func:`sim.render_worker.prefork`)."""
+    from sim.render_worker import prefork
+
+    prefork()
+
+
 def collectors(backend: Any) -> list[Any]:
     from sim.backend import SimBackend
 

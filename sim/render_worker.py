@@ -16,16 +16,30 @@ client, no draw from its noise streams): a run is the same recorded or not.
 A sender thread writes the snapshots to the pipe and a receiver thread takes the answers off it
 (neither side blocks the run); :meth:`RenderWorker.ready` hands finished captures to the
 recorder on the run's thread, :meth:`RenderWorker.close` waits for the last ones.
+
+Start-up: a fresh interpreter (``spawn``) spends about a second of CPU importing numpy, scipy,
+OpenCV, pydantic and pybullet before it builds its world, as long as a whole smoke mission. So a
+recording announced before the backend is built (:func:`prefork`, called by
+``engine.recording.prepare`` through ``sim.recording.prepare``) forks a *zygote*: a copy of this
+process taken while it has imported everything and loaded no OpenGL driver yet (a GL driver's
+threads and context do not survive a fork). Each worker is then forked from the zygote and only
+builds its world (a few tenths of a second). Without a zygote (a GL driver already loaded, no
+``fork``), workers are spawned as before.
 """
 
 from __future__ import annotations
 
 import contextlib
 import multiprocessing as mp
+import os
 import queue
+import signal
+import socket
+import struct
 import threading
 import time
 from dataclasses import dataclass
+from multiprocessing.connection import Connection
 from typing import Any
 
 import numpy as np
@@ -79,10 +93,51 @@ def build_copy(world: Any, people: bool, urdf: str, egl: bool) -> tuple[Any, int
     return pc, renderer
 
 
-def _serve(requests: Any, results: Any) -> None:
-    """The worker process: answers every request; a failure is reported, never a traceback."""
+def renderer_client(egl: bool) -> tuple[Any, int, str]:
+    """A new PyBullet DIRECT client with the camera renderer loaded (EGL preferred) and, for EGL,
+    its first frame drawn (the driver compiles its shaders then): the part of a copy's start that
+    does not need the world, done by a forked worker while the run's backend is still being built.
+    Returns (client, renderer flag, renderer name)."""
+    import pybullet as pb
+    from pybullet_utils.bullet_client import BulletClient
+
+    from sim.sensors import load_renderer
+    from sim.world import quiet_stdout
+
+    with quiet_stdout():
+        pc = BulletClient(connection_mode=pb.DIRECT)
+        renderer, name = load_renderer(pc, prefer_egl=egl)
+        if name == "egl":
+            view = pb.computeViewMatrix((0, 0, 1), (1, 0, 1), (0, 0, 1))
+            proj = pb.computeProjectionMatrixFOV(60, 1.0, 0.1, 10)
+            pc.getCameraImage(16, 16, view, proj, renderer=renderer, flags=pb.ER_NO_SEGMENTATION_MASK)
+    return pc, renderer, name
+
+
+def build_into(pc: Any, world: Any, people: bool, urdf: str) -> None:
+    """Load a sim backend's world and robot into ``pc`` (its renderer already loaded), in
+    :class:`sim.backend.SimBackend`'s order, so body ids match."""
+    import pybullet as pb
+
+    from sim.world import SimWorld, quiet_stdout
+
+    with quiet_stdout():
+        built = SimWorld.build(world, pc, with_people=people)
+        built.close()
+        pc.loadURDF(urdf, (0, 0, 0), useFixedBase=True, flags=pb.URDF_USE_INERTIA_FROM_FILE | pb.URDF_MERGE_FIXED_LINKS)
+
+
+def _serve(requests: Any, results: Any, warm: tuple[Any, int, str] | None = None) -> None:
+    """The worker process: answers every request; a failure is reported, never a traceback.
+    ``warm``: a :func:`renderer_client` made before the setup arrived (a forked worker)."""
+    # Ctrl-C reaches the whole process group: the run halts and closes its recording, which
+    # still wants the frames in flight; the worker ends when its request pipe does.
+    with contextlib.suppress(ValueError, OSError):
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
     try:
-        _loop(requests.recv(), requests, results)
+        setup = requests.recv()
+        if setup is not None:  # None: a warm worker nobody needed
+            _loop(setup, requests, results, warm)
     except (EOFError, BrokenPipeError, KeyboardInterrupt):
         pass
     except Exception as exc:  # noqa: BLE001 - reported to the recorder, which captures in process
@@ -90,35 +145,58 @@ def _serve(requests: Any, results: Any) -> None:
             results.send(("error", f"{type(exc).__name__}: {exc}"))
 
 
-def _loop(setup: dict[str, Any], requests: Any, results: Any) -> None:
+def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, int, str] | None = None) -> None:
     """Build the world once, then per request: pose it, render or cast, add the noise, encode, answer."""
     from robots.recording import encode_rgbd
     from sim.sensors import ray_ranges, render
     from sim.world import quiet_stdout
 
-    pc, renderer = build_copy(setup["world"], setup["people"], setup["urdf"], setup["egl"])
-    results.send(("ready", (pc.getNumBodies(), time.process_time())))
+    if warm is not None and (warm[2] == "egl") == bool(setup["egl"]):
+        pc, renderer, name = warm
+        build_into(pc, setup["world"], setup["people"], setup["urdf"])
+    else:
+        if warm is not None:
+            with contextlib.suppress(Exception), quiet_stdout():
+                warm[0].disconnect()
+        pc, renderer = build_copy(setup["world"], setup["people"], setup["urdf"], setup["egl"])
+        name = "egl" if setup["egl"] else "tiny"
+    results.send(("ready", (pc.getNumBodies(), time.process_time(), name)))
     K, near, far, depth_range = setup["K"], setup["near"], setup["far"], setup["depth_range"]
     depth_noise, rgb_noise, lidar = setup["depth_noise"], setup["rgb_noise"], setup["lidar"]
     rng = np.random.default_rng(0)
+    cost = dict.fromkeys(("pose", "render", "noise", "encode", "scan"), 0.0)
+    cost.update(images=0, scans=0)
+    clock = time.process_time
+
+    def spent(phase: str, since: float) -> float:
+        now = clock()
+        cost[phase] += now - since
+        return now
+
     try:
         while True:
             msg = requests.recv()
             if msg is None:
                 break
             t, bodies, cam, scan = msg
+            c = clock()
             pose_copy(pc, bodies)
+            c = spent("pose", c)
             image = ranges = None
             if cam is not None:
                 frame_id, T, state = cam
                 rgb, depth, _ = render(pc, T, K, near, far, renderer)
+                c = spent("render", c)
                 if state is not None:  # the camera's own noise stream, as it stood at the capture
                     rng.bit_generator.state = state
                 if depth_noise is not None:
                     depth = depth_noise.apply(depth, rgb, setup["fx"], depth_range, rng)
                 if rgb_noise is not None:
                     rgb = rgb_noise.apply(rgb, rng)
+                c = spent("noise", c)
                 image = (frame_id, *encode_rgbd(rgb, depth))
+                c = spent("encode", c)
+                cost["images"] += 1
             if scan is not None and lidar is not None:
                 frame_id, T, state = scan
                 r = ray_ranges(pc, T, lidar["dirs"], lidar["range_min"], lidar["reach"])
@@ -127,11 +205,13 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any) -> None:
                         rng.bit_generator.state = state
                     r = lidar["noise"].apply(r, rng, lidar["range_min"])
                 ranges = (frame_id, np.asarray(r, np.float32))
+                c = spent("scan", c)
+                cost["scans"] += 1
             results.send(("frame", Frame(t, image, ranges)))
     finally:
         with contextlib.suppress(Exception), quiet_stdout():
             pc.disconnect()
-    results.send(("closed", time.process_time()))
+    results.send(("closed", (time.process_time(), cost)))
 
 
 def _stream_state(sensor: Any) -> Any:
@@ -176,8 +256,15 @@ class RenderWorker:
                  "far": mount.far, "depth_range": tuple(mount.depth_range),
                  "depth_noise": raw._depth_noise, "rgb_noise": raw._rgb_noise, "lidar": lid}
         self.bodies = backend.pc.getNumBodies()
+        self.renderer_name = backend.renderer_name
+        self.egl = bool(setup["egl"])
         self.proc: Any = None
+        self.started: str | None = None
+        """How the worker process was started: ``fork`` (from the zygote) or ``spawn``."""
         self.cpu: float | None = None
+        self.phases: dict[str, float] = {}
+        """Once closed: the worker's CPU seconds per phase (pose, render, noise, encode, scan) and
+        its counts of images and scans."""
         self.startup_cpu: float | None = None
         """Of which: its start (interpreter, imports, building the world)."""
         """The worker process's CPU seconds, once it has closed (start-up and world build included)."""
@@ -195,6 +282,21 @@ class RenderWorker:
         self._sender.start()
 
     def _start(self) -> None:
+        forked = take_warm(self.egl)  # prepared before the backend: its renderer is loaded already
+        if forked is not None:
+            self.started = "fork (warm)"
+        else:
+            z = zygote()
+            if z is not None:  # forked from the zygote: no interpreter start, no imports
+                with contextlib.suppress(OSError):
+                    forked = z.fork_worker(self.egl)
+                    self.started = "fork"
+        if forked is not None:
+            self.proc, self._req, self._res = forked
+            self._receiver = threading.Thread(target=self._receive, name="homebot-render-rx", daemon=True)
+            self._receiver.start()
+            return
+        self.started = "spawn"
         ctx = mp.get_context("spawn")  # never fork a process that holds a GL context and threads
         req_r, self._req = ctx.Pipe(duplex=False)
         self._res, res_w = ctx.Pipe(duplex=False)
@@ -223,9 +325,11 @@ class RenderWorker:
                     self._done.notify_all()
                 return
             if kind == "ready":
-                bodies, self.startup_cpu = value
+                bodies, self.startup_cpu, name = value
                 if bodies != self.bodies:
                     self.error = f"the render worker's world has {bodies} bodies, the simulation {self.bodies}"
+                elif name != self.renderer_name:
+                    self.error = f"the render worker draws with {name}, the simulation with {self.renderer_name}"
             elif kind == "error":
                 with self._done:
                     self.error = f"the render worker failed: {value}"
@@ -238,7 +342,8 @@ class RenderWorker:
                     self.pending -= 1
                     self._done.notify_all()
             elif kind == "closed":
-                self.cpu = float(value)
+                cpu, self.phases = value
+                self.cpu = float(cpu)
                 return
 
     def request(self, t: float, image: bool = True, scan: bool = False) -> None:
@@ -314,3 +419,173 @@ class RenderWorker:
                 self._req.close()
                 self._res.close()
         return self.ready()
+
+
+# -- the zygote ------------------------------------------------------------------------------
+GL_LIBRARIES = ("eglRenderer", "libEGL", "libGL", "swrast_dri", "libLLVM")
+"""Shared objects whose presence in this process means an OpenGL driver was loaded (no fork)."""
+
+_ZYGOTE: _Zygote | None = None
+_WARM: tuple[_Forked, Connection, Connection] | None = None
+
+
+def gl_loaded() -> bool:
+    """Whether this process has loaded an OpenGL/EGL driver (read from ``/proc/self/maps``)."""
+    try:
+        maps = open("/proc/self/maps").read()  # noqa: SIM115 - one read of a virtual file
+    except OSError:
+        return True  # cannot tell: do not fork
+    return any(name in maps for name in GL_LIBRARIES)
+
+
+def prefork(warm: bool = True) -> bool:
+    """Fork the render workers' zygote now, if this process can still be forked safely (POSIX,
+    no OpenGL driver loaded yet); True when there is one. Cheap (a fork of this process, which
+    then sleeps on a socket) and idempotent; the zygote ends with this process.
+
+    ``warm``: also fork the next recording's worker now, which loads its renderer (EGL's start
+    and first frame: most of a worker's start) while the backend is being built; the next
+    :class:`RenderWorker` takes it (:func:`take_warm`)."""
+    global _ZYGOTE, _WARM
+    if _ZYGOTE is None or not _ZYGOTE.alive():
+        _ZYGOTE = _WARM = None
+        if os.name != "posix" or not hasattr(os, "fork") or not hasattr(socket, "send_fds") or gl_loaded():
+            return False
+        with contextlib.suppress(OSError):
+            _ZYGOTE = _Zygote()
+        if _ZYGOTE is None:
+            return False
+    if warm and (_WARM is None or not _WARM[0].is_alive()):
+        _WARM = None
+        with contextlib.suppress(OSError):
+            _WARM = _ZYGOTE.fork_worker(egl=True)
+    return True
+
+
+def take_warm(egl: bool) -> tuple[_Forked, Connection, Connection] | None:
+    """The worker :func:`prefork` started, if it is alive and loaded the renderer wanted (EGL or
+    not); it is handed out once. One that does not fit is told to go."""
+    global _WARM
+    forked, _WARM = _WARM, None
+    if forked is None:
+        return None
+    if egl and forked[0].is_alive():
+        return forked
+    with contextlib.suppress(OSError):
+        forked[1].send(None)
+    for end in forked[1:]:
+        end.close()
+    return None
+
+
+def zygote() -> _Zygote | None:
+    """The live zygote, or None (:func:`prefork` was not called, or could not fork)."""
+    return _ZYGOTE if _ZYGOTE is not None and _ZYGOTE.alive() else None
+
+
+class _Zygote:
+    """A forked copy of this process that forks render workers on request. The parent sends the
+    worker's two pipe ends over a Unix socket (SCM_RIGHTS) and reads back the worker's pid."""
+
+    def __init__(self) -> None:
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        pid = os.fork()
+        if pid == 0:  # the zygote
+            code = 0
+            try:
+                ours.close()
+                _zygote_main(theirs)
+            except BaseException:  # noqa: BLE001 - a zygote never reports; the parent spawns instead
+                code = 1
+            finally:
+                os._exit(code)
+        theirs.close()
+        self.pid = pid
+        self.sock = ours
+        self._lock = threading.Lock()
+
+    def alive(self) -> bool:
+        try:
+            done, _ = os.waitpid(self.pid, os.WNOHANG)
+        except ChildProcessError:
+            return False
+        return done == 0
+
+    def fork_worker(self, egl: bool = True) -> tuple[_Forked, Connection, Connection]:
+        """A new worker, which loads its renderer (EGL if ``egl`` and available) at once and then
+        waits for its setup: (its process, the request pipe to write, the result pipe to read)."""
+        req_r, req_w = os.pipe()
+        res_r, res_w = os.pipe()
+        try:
+            with self._lock:
+                socket.send_fds(self.sock, [b"e" if egl else b"t"], [req_r, res_w])
+                data = b""
+                while len(data) < 4:
+                    chunk = self.sock.recv(4 - len(data))
+                    if not chunk:
+                        raise OSError("the render zygote stopped")
+                    data += chunk
+        except BaseException:
+            for fd in (req_w, res_r):
+                os.close(fd)
+            raise
+        finally:
+            os.close(req_r)
+            os.close(res_w)
+        return _Forked(struct.unpack("!i", data)[0]), Connection(req_w, readable=False), Connection(res_r, writable=False)
+
+
+def _zygote_main(sock: socket.socket) -> None:
+    """Fork a worker per request until the parent goes (end of file on the socket)."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGCHLD, signal.SIG_IGN)  # workers are reaped by the kernel
+    while True:
+        msg, fds, _flags, _addr = socket.recv_fds(sock, 16, 2)
+        if not msg:
+            return
+        pid = os.fork()
+        if pid == 0:  # the worker
+            code = 0
+            try:
+                sock.close()
+                signal.signal(signal.SIGCHLD, signal.SIG_DFL)
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+                # llvmpipe rasterises in this thread: the worker takes one core at most, never
+                # the run's (same pixels; a user's own setting wins)
+                os.environ.setdefault("LP_NUM_THREADS", "0")
+                warm = None
+                with contextlib.suppress(Exception):  # else _loop builds its client from scratch
+                    warm = renderer_client(msg[:1] == b"e")
+                _serve(Connection(fds[0], writable=False), Connection(fds[1], readable=False), warm)
+            except BaseException:  # noqa: BLE001
+                code = 1
+            finally:
+                os._exit(code)
+        for fd in fds:
+            os.close(fd)
+        sock.sendall(struct.pack("!i", pid))
+
+
+class _Forked:
+    """A worker forked by the zygote (its grandchild): what :class:`RenderWorker` needs of a process."""
+
+    def __init__(self, pid: int) -> None:
+        self.pid = pid
+
+    def is_alive(self) -> bool:
+        try:
+            os.kill(self.pid, 0)
+        except ProcessLookupError:
+            return False
+        except PermissionError:
+            return True
+        return True
+
+    def join(self, timeout: float | None = None) -> None:
+        end = time.monotonic() + (timeout if timeout is not None else 1e9)
+        while self.is_alive() and time.monotonic() < end:
+            time.sleep(0.01)
+
+    def terminate(self) -> None:
+        with contextlib.suppress(ProcessLookupError):
+            os.kill(self.pid, signal.SIGTERM)

@@ -118,6 +118,10 @@ class Session:
         from engine.runner import Runner
         from engine.task_queue import TaskQueue
 
+        if self.record_args is not None:
+            from engine.cli.run import prepare_recording
+
+            prepare_recording(self.record_args)
         self.backend = backend_factory(self.backend_name)(robot=self.robot, world=self.world, seed=0)
         self.queue = TaskQueue(task_factory(self.tasks_dir), keep_alive=True, policy="skip")
         self.runner = Runner(self.queue, backend=self.backend, realtime=True, hooks=[self._report], log=self._log)

@@ -103,6 +103,15 @@ def _image_scale(text: str) -> float:
     return v
 
 
+def prepare_recording(args: argparse.Namespace) -> None:
+    """Before the backend is built, when ``--mcap`` or ``--live`` was given: the recorders prepare
+    (the sim forks its render worker's zygote while no GL context exists, engine.recording.prepare)."""
+    if getattr(args, "mcap", None) or getattr(args, "live", False):
+        from engine.recording import prepare
+
+        prepare()
+
+
 def start_recording(args: argparse.Namespace, runner: Any, backend: Any) -> Any:
     """A recorder attached to ``runner`` when ``--mcap`` or ``--live`` was given, else None."""
     if not (getattr(args, "mcap", None) or getattr(args, "live", False)):
@@ -221,6 +230,7 @@ def run(args: argparse.Namespace) -> int:
         raise HomebotError(f"cannot write the trace {args.trace!r}: {exc.strerror}",
                            hint="check that the directory exists and is writable") from None
     try:
+        prepare_recording(args)
         backend = _backend(args)  # only now: the mission is proven sound
     except BaseException:
         if tracer is not None:

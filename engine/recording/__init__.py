@@ -15,6 +15,6 @@ or sim.
 
 from __future__ import annotations
 
-from engine.recording.recorder import Collector, Recorder, attach, record_run
+from engine.recording.recorder import Collector, Recorder, attach, prepare, record_run
 
-__all__ = ["Collector", "Recorder", "attach", "record_run"]
+__all__ = ["Collector", "Recorder", "attach", "prepare", "record_run"]

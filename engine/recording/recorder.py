@@ -223,6 +223,28 @@ def queue_state(queue: Any) -> dict[str, Any]:
             "done": [{**task(r.task), "outcome": r.outcome, "note": r.note} for r in snap.records]}
 
 
+def prepare() -> None:
+    """Announce a recording before the backend is built: each ``homebot.recorders`` plug-in whose
+    module has a ``prepare()`` gets to run it (the sim's forks its render workers' zygote while the
+    process has no GL context yet, so a worker starts without a fresh interpreter's imports). A
+    plug-in that fails here only loses that head start."""
+    import importlib
+    from importlib.metadata import entry_points
+
+    seen: set[str] = set()
+    for ep in sorted(entry_points(group="homebot.recorders"), key=lambda e: e.name):
+        module = ep.value.partition(":")[0]
+        if module in seen:
+            continue
+        seen.add(module)
+        try:
+            fn = getattr(importlib.import_module(module), "prepare", None)
+            if fn is not None:
+                fn()
+        except Exception:  # noqa: BLE001, S112 - an optional speed-up, never a reason to fail a run
+            continue
+
+
 def robot_collectors(backend: Any) -> list[Collector]:
     """Collectors for this backend from the ``homebot.recorders`` entry point group: each entry
     is a callable ``(backend) -> list of collectors`` (empty when it does not apply)."""
@@ -327,6 +349,7 @@ __all__ = [
     "Recorder",
     "attach",
     "ns",
+    "prepare",
     "queue_state",
     "read_summary",
     "record_run",

@@ -9,6 +9,7 @@ CORS preflight, which this server never answers, so it cannot drive the robot.
 
 from __future__ import annotations
 
+import contextlib
 import json
 import shutil
 import subprocess
@@ -76,6 +77,10 @@ class WebSession(Session):
 
         ready = threading.Event()
         failure: list[BaseException] = []
+        with contextlib.suppress(Exception):  # the camera panel's worker starts without imports
+            from engine.recording import prepare
+
+            prepare()
 
         def body() -> None:
             try:
