@@ -431,6 +431,9 @@ def _run(job: dict, staged: Path, st: Stage, setup: Setup) -> dict:
     from sim.referee import move_person
 
     comp = COMPETITIONS[job["mission"]]
+    from sim.recording import EpisodeRecording
+
+    recording = EpisodeRecording(job)  # --record-failures DIR: before the backend (its render worker)
     doors = [d["name"] for d in st.data["floorplan"].get("doorways", []) if d.get("door") and d.get("name")]
     backend = SimBackend(robot=job["robot"], world=staged, seed=job["seed"], echo=None, open_doors=doors,
                          map=world_map_path(st.source))
@@ -460,15 +463,19 @@ def _run(job: dict, staged: Path, st: Stage, setup: Setup) -> dict:
                     cued.add(k)
                     move_person(backend, who, pose)
 
-        result = Runner(root, backend=backend, blackboard=bb, max_time=job["time_limit"], hooks=[hook]).run()
+        runner = Runner(root, backend=backend, tracer=recording.tracer, blackboard=bb, max_time=job["time_limit"],
+                        hooks=[hook])
+        result = recording.run(runner, backend)
         sheet = comp.score(truth, setup)
         got, top = sum(i["points"] for i in sheet), sum(i["max"] for i in sheet)
+        recording.finish(failed=got != top)
         said = truth.said()
         return {"outcome": result.outcome if result.reason == "finished" else f"{result.outcome} ({result.reason})",
                 "success": got == top, "score": round(got / max(top, 1), 3), "checks": sheet, "sim_s": round(backend.time, 2),
                 "failure": None if got == top else {"task": comp.name, "state": last.get("state"),
                                                     "reason": next(i["what"] for i in sheet if not i["ok"]) + (f" (said last: {said[-1]})" if said else "")}}
     finally:
+        recording.finish(failed=True)  # an episode that raised keeps what it recorded (no-op after finish)
         backend.close()
 
 

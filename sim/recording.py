@@ -11,6 +11,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 from typing import Any
 
 from robots.recording import TF_HZ
@@ -22,6 +23,44 @@ def prepare() -> None:
     from sim.render_worker import prefork
 
     prefork()
+
+
+class EpisodeRecording:
+    """``homebot eval --record-failures DIR`` for one episode: its JSON Lines trace
+    (:attr:`tracer`, for the runner) and its MCAP recording, DIR/episode_SEED.jsonl and .mcap, kept
+    only if the episode failed. Make it *before* the episode's backend (it forks the render
+    workers' zygote while the process has no GL context: :func:`prepare`); without ``record`` in
+    the job it does nothing."""
+
+    def __init__(self, job: dict[str, Any]) -> None:
+        self.trace: Path | None = Path(job["record"]) / f"episode_{job['seed']}.jsonl" if job.get("record") else None
+        self.mcap = self.trace.with_suffix(".mcap") if self.trace is not None else None
+        self.tracer: Any = None
+        if self.trace is not None:
+            from engine.trace import Tracer
+
+            self.trace.parent.mkdir(parents=True, exist_ok=True)
+            self.tracer = Tracer(self.trace)
+            prepare()
+
+    def run(self, runner: Any, backend: Any) -> Any:
+        """Run the episode to its end, recorded when the job says so; the run's result."""
+        if self.mcap is None:
+            return runner.run()
+        from engine.recording import record_run
+
+        return record_run(runner, self.mcap, backend)
+
+    def finish(self, failed: bool) -> None:
+        """Close the trace; a success's files are deleted (only failures are kept). Once."""
+        if self.tracer is None:
+            return
+        self.tracer.close()
+        self.tracer = None
+        if not failed:
+            for f in (self.trace, self.mcap):
+                if f is not None:
+                    f.unlink(missing_ok=True)
 
 
 def collectors(backend: Any) -> list[Any]:
