@@ -80,6 +80,9 @@ def person_links(p: Person) -> list[LinkSpec]:
         torso_parts.append(Part("box", (0.01 + b.head_r * 0.9, 0, head_z + 0.15 * b.head_r), (0.012, b.head_r * 0.8, 0.011), "black"))
     if p.clothing.type == "shirt":
         torso_parts.append(Part("cylinder", (0, 0, b.torso + 0.075), (0.062, 0.03), "white"))
+        # the collar's front and the top of the button placket, proud of the chest: a round collar
+        # behind the torso's top edge is hidden from a camera below the shoulders (a robot's head)
+        torso_parts.append(Part("box", (0.104, 0, b.torso + 0.03), (0.004, 0.05, 0.03), "white"))
     if p.clothing.type == "jacket":
         torso_parts.append(Part("box", (0.112, 0, b.torso / 2 + 0.08), (0.004, 0.035, b.torso / 2 - 0.03), "white"))
     links = [

@@ -438,6 +438,7 @@ class PeopleDetector:
         horiz = np.hypot(rel[:, 0], rel[:, 1])
         top = float(pts[head_sel, 2].max()) if head_sel.any() else c[2] + r
         # posture and scale
+        body_axis: np.ndarray | None = None  # lying: from the head towards the feet (xy)
         if lying:
             pose = "lying"
             q = rel[:, :2]
@@ -456,6 +457,7 @@ class PeopleDetector:
                 # is on the crown, so skin-minus-hair (``forward``, with the neck) points to the feet
                 axis = forward[:2] if face_seen else (far.mean(axis=0) if len(far) else -forward[:2])
             axis = axis / max(np.linalg.norm(axis), 1e-6)
+            body_axis = axis
             proj = q @ axis
             length = float(proj.max() + r) if len(proj) else 0.0
             height = float(np.clip(length if length > 0.95 else h_head, 1.0, 2.1))
@@ -501,6 +503,14 @@ class PeopleDetector:
         legs = None
         if shirt is not None and not lying:
             clothing, legs = self._clothing(pts, rgb, skin, lat, fwd, shoulder, c, k, height, pose, shirt, feats)
+        elif shirt is not None and body_axis is not None:
+            # lying on the back is standing turned over: the distance from the head along the body
+            # is the height below it, across the body is the side, up is the front
+            along = rel[:, :2] @ body_axis
+            across = rel[:, :2] @ np.array([-body_axis[1], body_axis[0]])
+            upright = pts.copy()
+            upright[:, 2] = c[2] - along
+            clothing, legs = self._clothing(upright, rgb, skin, across, rel[:, 2], shoulder, c, k, height, "standing", shirt, feats)
         hair_top = (~skin) & head_sel & (pts[:, 2] > c[2] + 0.3 * r)
         grey_hair = None
         if hair_top.sum() >= 8:
@@ -579,7 +589,8 @@ class PeopleDetector:
         legs = np.median(rgb[leg_sel & ~skin], axis=0) if (leg_sel & ~skin).sum() >= 10 else None
         legs_like_shirt = legs is not None and _same_colour(legs, shirt)
         white = (rgb.min(axis=1) > 150) & (rgb.max(axis=1) - rgb.min(axis=1) < 40)
-        collar_sel = (z > shoulder + 0.02 * k) & (z < shoulder + 0.11 * k) & (np.abs(lat) < 0.08 * k)
+        # a shirt's white collar and the top of its placket, at the front of the neck's base
+        collar_sel = (z > shoulder - 0.02 * k) & (z < shoulder + 0.09 * k) & (np.abs(lat) < 0.07 * k) & (fwd > 0) & ~skin
         strip_sel = (z < shoulder - 0.08 * k) & (z > shoulder - 0.3 * k) & (np.abs(lat) < 0.03 * k) & (fwd > 0)
         collar = collar_sel.sum() >= 6 and white[collar_sel].mean() > 0.2
         strip = strip_sel.sum() >= 10 and white[strip_sel].mean() > 0.4
