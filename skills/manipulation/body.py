@@ -89,6 +89,15 @@ class Body:
         """The wrist force (N) since the last :meth:`zero_ft`, sensor frame."""
         return np.array(self.robot.wrist_ft.wrench.force, float)
 
+    def force_base(self) -> np.ndarray:
+        """The wrist force change in ``base_footprint`` (z up): the sensor frame turned by the FK of
+        the joint encoders and the sensor's mount on the palm's link (description)."""
+        if not hasattr(self, "_R_palm_ft"):
+            _, T_s = self.desc.fixed_transform(self.desc.wrist_ft.frame)
+            _, T_p = self.desc.fixed_transform(self.desc.ee_link)
+            self._R_palm_ft = T_p[:3, :3].T @ T_s[:3, :3]
+        return self.ee()[:3, :3] @ self._R_palm_ft @ self.force()
+
     def zero_ft(self) -> None:
         self.robot.wrist_ft.reset()
 

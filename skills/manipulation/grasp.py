@@ -175,18 +175,57 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
         sk.ctx.log(f"grasp: closed, finger gap {gap * 1000:.0f} mm")
         if gap < p.min_gap:
             return await _abort(sk, body, grip, f"the fingers closed on nothing (finger gap {gap * 1000:.0f} mm)")
-    base_before = body.base_pose()
-    r = await body.shift(grip.lift, speed=0.06)
+    tip_before = body.tip()
+    lift = grip.lift
+    r = await body.shift(to_base_vec(body, lift), speed=0.06)
+    b = body.base_pose()
+    toward = -0.04 * np.array([math.cos(b.yaw), math.sin(b.yaw), 0.0])  # (map) toward the base
+    for alt in (grip.lift * 0.5, grip.lift * 0.25, grip.lift * 0.5 + toward):
+        if r != "unreachable":  # at the top of the arm's reach: a shorter lift, or up and back, still tells
+            break
+        lift = alt
+        r = await body.shift(to_base_vec(body, lift), speed=0.06)
     await sk.sleep(0.4)
-    load = float(np.linalg.norm(body.force()))
-    if not suction and load < p.min_load:
-        return await _abort(sk, body, grip, f"no load on the wrist after lifting ({load:.2f} N): the object slipped or stayed")
-    if not suction and body.gap() < p.min_gap:
-        return await _abort(sk, body, grip, "the object slipped out while lifting (the fingers closed)")
-    if suction and not robot.suction.pressure_sensor:
-        return await _abort(sk, body, grip, "the suction lost the object while lifting")
-    del base_before
-    return Result(True, "", gap, load)
+    if suction:
+        if not robot.suction.pressure_sensor:
+            return await _abort(sk, body, grip, "the suction lost the object while lifting")
+        return Result(True, "", gap, 0.0)
+    rose = float(body.tip()[2] - tip_before[2])
+    f = body.force_base()
+    sk.ctx.log(f"grasp: lift {r} ({rose * 1000:.0f} mm), wrist force {np.round(f, 2).tolist()} N (base frame), gap {body.gap() * 1000:.0f} mm")
+    held, why = confirm_hold(rose, float(lift[2]), f, body.gap(), p.min_gap, p.min_load)
+    if not held:
+        return await _abort(sk, body, grip, why)
+    return Result(True, "", gap, float(np.linalg.norm(f)))
+
+
+WEIGHT_SHARE = 0.6
+"""A wrist force change over ``CONTACT_N`` after lifting must point down by at least this share (a
+weight hanging from the hand); a hand pressed on or caught on something feels it sideways or
+upwards. Under ``CONTACT_N`` the direction decides nothing: the simulated sensor's reading of a
+light utensil truly held wanders by 1-2 N sideways (the MSR-1's spoons)."""
+
+
+def confirm_hold(rose: float, lift: float, force_base: np.ndarray, gap: float, min_gap: float,
+                 min_load: float) -> tuple[bool, str]:
+    """Whether the hand holds the object after lifting, from what it measures: the finger tips rose
+    (encoders and FK: a lift that did not happen proves nothing), the wrist force changed by at
+    least ``min_load`` and, when that change is a large one, mostly downwards (``base_footprint``,
+    the sensor reads a hanging weight as +z; see ``WEIGHT_SHARE``), and the fingers stayed apart
+    (an HSR's finger tips met under a chocolate bar that rode up between its pads: the wrist read
+    0.7-1.3 N, yet the bar had stayed on the table). Returns (held, the reason when not)."""
+    f = np.asarray(force_base, float)
+    n = float(np.linalg.norm(f))
+    if rose < 0.5 * lift:
+        return False, f"the hand did not rise while lifting ({rose * 1000:.0f} of {lift * 1000:.0f} mm): nothing proves a hold"
+    if n < min_load:
+        return False, f"no load on the wrist after lifting ({n:.2f} N): the object slipped or stayed"
+    if n > CONTACT_N and f[2] < WEIGHT_SHARE * n:
+        return False, (f"the wrist force after lifting is no weight ({np.round(f, 2).tolist()} N, base frame): the hand "
+                       "touches something, it does not carry it")
+    if gap < min_gap:
+        return False, "the object slipped out while lifting (the fingers closed)"
+    return True, ""
 
 
 OPEN_MARGIN = 0.03
@@ -281,6 +320,8 @@ async def release(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
         if r == "guard":
             return Result(False, "the wrist felt something while the base brought the arm in")
     r = await body.line(_palm(body, grip, grip.tip), speed=0.08)
+    if r == "stalled" and _tip_error(body, grip.tip) < 0.04:
+        r = "done"  # held from above, the thing's bottom met the support early: the lowering feels it
     if r != "done":
         return Result(False, f"the line to the spot failed ({r})")
     await sk.sleep(0.3)

@@ -24,11 +24,24 @@ from skills.manipulation.sensing import cloud, support_height
 CELL = 0.01
 
 
-def free_spot(image: Any, centre: np.ndarray, footprint: float, robot_xy: np.ndarray, height: float | None = None,
-              radius: float = 0.6, margin: float = 0.03) -> tuple[np.ndarray, float] | None:
+def free_spot(image: Any | list[Any], centre: np.ndarray, footprint: float, robot_xy: np.ndarray, height: float | None = None,
+              radius: float = 0.6, margin: float = 0.03,
+              exclude: tuple[np.ndarray, float] | list[tuple[np.ndarray, float] | None] | None = None) -> tuple[np.ndarray, float] | None:
     """A free spot (map xyz on the support) for a thing ``footprint`` m across near ``centre``, and the
-    support's height; None when the support is not seen or full."""
-    P = cloud(image, centre, radius)
+    support's height; None when the support is not seen or full. ``image`` may be several captures
+    (a wrist camera's views at two rolls, the held object hiding a different part in each). ``exclude`` (map xyz, radius; one per
+    image): a ball whose points are dropped, the held object's own (a wrist camera sees the object in the
+    hand a few centimetres ahead, over the support's near part: taken for something standing
+    there, it filled every spot the arm reaches)."""
+    images = list(image) if isinstance(image, (list, tuple)) else [image]
+    balls = list(exclude) if isinstance(exclude, list) else [exclude] * len(images)
+    parts = []
+    for im, ball in zip(images, balls):  # several views: one height map
+        Q = cloud(im, centre, radius)
+        if ball is not None:
+            Q = Q[np.linalg.norm(Q - np.asarray(ball[0], float), axis=1) > ball[1]]
+        parts.append(Q)
+    P = np.concatenate(parts)
     if len(P) < 100:
         return None
     h = support_height(P, centre[2] + 0.3, highest=True) if height is None else height

@@ -177,18 +177,19 @@ def measure_handle(image: Any, hint: np.ndarray, radius: float = 0.35, kind: str
                   stamp=float(image.stamp))
 
 
-async def aim(skill: Any, point: np.ndarray, body: Any) -> bool:
-    """Point the main camera at ``point``: the head's pan/tilt, or the wrist camera (no head)."""
+async def aim(skill: Any, point: np.ndarray, body: Any, roll: float = 0.0) -> bool:
+    """Point the main camera at ``point``: the head's pan/tilt, or the wrist camera (no head),
+    turned about its optical axis from ``roll`` on (the first roll the arm reaches)."""
     robot = skill.ctx.robot
     if robot.has("head"):
         return await body.wait(robot.head.look_at([float(v) for v in point], "map"), 5.0) == "done"
-    T = wrist_view(body, point)
+    T = wrist_view(body, point, roll)
     if T is None:
         return False
     return await body.to_pose(T) == "done"
 
 
-def wrist_view(body: Any, point: np.ndarray) -> np.ndarray | None:
+def wrist_view(body: Any, point: np.ndarray, roll: float = 0.0) -> np.ndarray | None:
     """A palm pose (base_footprint) that puts the wrist camera's optical axis through ``point``:
     the first the analytic IK reaches of a few palm positions above and behind the hand's usual
     place, the camera's x axis kept horizontal (an upright image)."""
@@ -200,7 +201,7 @@ def wrist_view(body: Any, point: np.ndarray) -> np.ndarray | None:
     dist = float(np.hypot(target[0], target[1]))
     # the camera sits off the tool axis; an image turned about the optical axis is as good for a
     # depth cloud, so the roll is searched for one that keeps the wrist in the arm's plane
-    rolls = np.radians(np.arange(0.0, 360.0, 10.0))
+    rolls = roll + np.radians(np.arange(0.0, 360.0, 10.0))
     for u in (0.2, 0.3, 0.1, 0.4):
         for height in (0.4, 0.3, 0.5, 0.2):
             uu = min(u, max(dist - 0.2, 0.05))

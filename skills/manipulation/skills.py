@@ -31,6 +31,7 @@ from skills.manipulation.approach import (
     grip_and_base,
     plan_approach,
     reachable_from,
+    variants,
 )
 from skills.manipulation.body import Body
 from skills.manipulation.grasp import execute, release, retreat, stow
@@ -209,6 +210,8 @@ class Place(ManipulationSkill):
     requires = ("base", "arm", "gripper", "wrist_ft")
 
     async def run(self) -> str:
+        import math
+
         import numpy as np
 
         from skills.manipulation.body import to_map
@@ -230,8 +233,6 @@ class Place(ManipulationSkill):
                 ax, ay, ayaw = places(self.ctx.world_path).approach(self.params.on)
             except Exception as exc:  # noqa: BLE001 - an unknown name is the user's to fix
                 return self.fail(FAILED, str(exc))
-            import math
-
             from robots.hal import Pose2D
 
             b = body.base_pose()
@@ -244,13 +245,28 @@ class Place(ManipulationSkill):
         if self.params.at is not None:
             spot = np.array(self.params.at, float)
         else:
-            await aim(self, centre if surf is not None else front_point(b, 0.8, 0.5), body)
-            await self.sleep(0.2)
-            image = robot.camera.capture()
-            found = free_spot(image, centre if surf is not None else front_point(b, 0.8, 0.7), held["footprint"],
-                              np.array([b.x, b.y]), height=surf.height if surf is not None else None)
+            # a wrist camera (no head) sees the held object a hand's length ahead, in the same part
+            # of every image, hiding the support behind it: views aimed beside the first (left,
+            # right) see there past it, and the object's own points are dropped (a ball around the
+            # finger tips). A further view only when the ones so far show no free spot (turning the
+            # wrist half a turn about the optical axis instead shook a 0.5 kg box loose)
+            images, balls = [], []
+            look = centre if surf is not None else front_point(b, 0.8, 0.7 if not robot.has("head") else 0.5)
+            side = np.array([-math.sin(b.yaw), math.cos(b.yaw), 0.0])
+            found = None
+            for off in ((0.0,) if robot.has("head") else (0.0, 0.25, -0.25)):
+                await aim(self, look + off * side, body)
+                await self.sleep(0.2)
+                images.append(robot.camera.capture())
+                balls.append((to_map(body.base_pose(), body.tip()), float(held["height"] + held["footprint"] / 2 + 0.04)))
+                found = free_spot(images, centre if surf is not None else front_point(b, 0.8, 0.7), held["footprint"],
+                                  np.array([b.x, b.y]), height=surf.height if surf is not None else None, exclude=balls)
+                if found is not None:
+                    break
             if found is None:
                 return self.fail("no_free_spot", "no free spot on the support in view")
+            if not suction and body.gap() < body.p.min_gap:
+                return self.fail("not_holding", "the object slipped out of the hand while the camera looked for a spot")
             spot, _ = found
         from skills.perception.models import ObjectPose
 
@@ -262,11 +278,20 @@ class Place(ManipulationSkill):
         yaw = approach_yaw(body, ghost, None)
         grip = grip_for(motion, ghost, yaw, body.p)
         grip.tip[2] = spot[2] + held["tip_above_bottom"] + 0.015
-        goal = plan_approach(body, grip, yaw, surf)
+        goal = None
+        for g in variants(grip, yaw):  # from above: a lower start over the spot where the reach ends
+            if not np.allclose(g.R, grip.R):
+                continue  # never pitched: the held thing would come down tilted
+            goal = plan_approach(body, g, yaw, surf)
+            if goal is not None:
+                grip = g
+                break
         if goal is None:
             return self.fail("not_reachable", f"no base pose reaches the spot {np.round(spot, 2).tolist()}")
         if await body.base_to(goal) != "done":
             return self.fail("not_reachable", "the base did not reach the place pose")
+        if not suction and body.gap() < body.p.min_gap:
+            return self.fail("not_holding", "the object slipped out of the hand on the way to the spot")
         self.ctx.log(f"place: {motion} release at {[round(float(v), 3) for v in spot]}")
         res = await release(self, body, grip)
         if not res.ok:

@@ -1,0 +1,91 @@
+"""What confirms a grasp and what finds a place, without the simulator: the hold is judged from the
+hand's own measurements (the finger tips rose, the wrist carries a *weight*, the fingers stayed
+apart), and the free-spot search ignores the held object a wrist camera sees in front of it.
+
+The faults here are the measurements a false "held" came from: a lift that did not happen, a hand
+pressed on or caught on something (a large force sideways or upwards), fingers that closed on
+nothing or whose tips met under a flat thing that stayed on the table.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+
+import numpy as np
+import pytest
+
+from robots.hal import CameraIntrinsics, RGBDImage
+from skills.manipulation.grasp import confirm_hold
+from skills.manipulation.params import PARAMS
+from skills.manipulation.place import free_spot
+
+P = PARAMS["hsr"]
+
+
+def hold(rose=0.08, lift=0.08, f=(0.2, 0.0, 3.4), gap=0.05):  # type: ignore[no-untyped-def]
+    return confirm_hold(rose, lift, np.array(f, float), gap, P.min_gap, P.min_load)
+
+
+def test_a_weight_hanging_from_the_lifted_hand_is_held() -> None:
+    assert hold() == (True, "")  # a 0.35 kg can: 3.4 N down, read as +z in the base frame
+
+
+@pytest.mark.parametrize(("kw", "why"), [
+    ({"rose": 0.004}, "did not rise"),                     # the lift stalled: the load proves nothing
+    ({"f": (0.05, 0.02, 0.08)}, "no load"),                # slipped out or stayed on the table
+    ({"f": (0.1, 0.0, -4.0)}, "no weight"),                # the hand pressed on something (pushed upwards)
+    ({"f": (4.5, 0.3, 1.0)}, "no weight"),                 # caught on something: pulled sideways
+    ({"gap": 0.002}, "fingers closed"),                    # nothing between the fingers
+    ({"gap": 0.002, "f": (1.28, 0.04, 1.25)}, "fingers closed"),  # tips met under a bar left on the table
+])
+def test_faults_that_once_read_as_held_are_not(kw, why) -> None:  # type: ignore[no-untyped-def]
+    ok, reason = hold(**kw)
+    assert not ok and why in reason
+
+
+def test_a_light_utensil_held_reads_sideways_and_is_still_held() -> None:
+    # the simulated sensor's reading of a 40 g spoon truly held wanders 1-2 N sideways (MSR-1)
+    assert hold(f=(-2.37, 0.01, -0.39))[0]
+
+
+# -- the free spot, seen past the held object -------------------------------------------------
+
+K = CameraIntrinsics(fx=300.0, fy=300.0, cx=80.0, cy=60.0, width=160, height=120)
+
+
+def _looking_down(height: float = 0.5) -> np.ndarray:
+    """A camera ``height`` m over a table top at z = 0.75, its optical axis straight down."""
+    T = np.eye(4)
+    T[:3, :3] = np.diag([1.0, -1.0, -1.0])
+    T[:3, 3] = [1.0, 0.0, 0.75 + height]
+    return T
+
+
+def _table_view(held: bool) -> RGBDImage:
+    depth = np.full((K.height, K.width), 0.5, np.float32)  # the table top everywhere
+    if held:
+        depth[40:80, 50:110] = 0.12  # the held object a hand's length ahead of a wrist camera
+    return RGBDImage(rgb=np.zeros((K.height, K.width, 3), np.uint8), depth=depth, intrinsics=K, pose=_looking_down())
+
+
+def test_free_spot_ignores_the_held_object_in_view() -> None:
+    centre, robot_xy = np.array([1.0, 0.0, 0.75]), np.array([0.2, 0.0])
+    assert free_spot(_table_view(False), centre, 0.07, robot_xy) is not None
+    # the held object's points (0.38 m over the table) are taken for something standing on it
+    tip = np.array([1.0, 0.0, 0.75 + 0.5 - 0.12])
+    blocked = free_spot(_table_view(True), centre, 0.07, robot_xy, height=0.75)
+    seen = free_spot(_table_view(True), centre, 0.07, robot_xy, height=0.75, exclude=[(tip, 0.15)])
+    assert seen is not None
+    spot = seen[0]
+    assert abs(spot[2] - 0.75) < 1e-6
+    if blocked is not None:  # what it hides is unknown, never free: a spot outside its shadow
+        assert math.hypot(*(blocked[0][:2] - centre[:2])) > 0.05
+
+
+def test_free_spot_merges_several_views() -> None:
+    centre, robot_xy = np.array([1.0, 0.0, 0.75]), np.array([0.2, 0.0])
+    a = _table_view(True)
+    b = dataclasses.replace(a, depth=np.full_like(a.depth, np.nan))  # a view that saw nothing
+    tip = np.array([1.0, 0.0, 0.75 + 0.5 - 0.12])
+    assert free_spot([a, b], centre, 0.07, robot_xy, height=0.75, exclude=[(tip, 0.15), None]) is not None
