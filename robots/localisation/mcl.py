@@ -330,6 +330,52 @@ class MonteCarloLocalizer:
         hit[ok] = self._occ[row[ok], col[ok]]
         return hit.any(axis=1)
 
+    def refine(self, scans: list[tuple[np.ndarray, np.ndarray]], sensor_offset: tuple[float, float, float],
+               beams: int = 360, max_shift: float = 0.05, max_turn: float = math.radians(2.0)) -> tuple[float, float, float] | None:
+        """Scan-to-map refinement at rest: the pose that maximises the likelihood field of every
+        beam of ``scans`` (taken standing still), by a pattern search from the estimate (1 cm and
+        0.3 degrees, halved down to 1 mm and 0.02 degrees), and the cloud moved onto it.
+
+        The particle mean at rest carries the filter's own noise (a few hundred particles,
+        tempered weights, roughening); the maximum of the likelihood of a few full scans does
+        not, so a robot standing at a goal knows where it stands to the map's accuracy. A
+        refinement farther than ``max_shift`` / ``max_turn`` from the estimate is refused (None):
+        a standing robot's cloud does not move that far, the search found another fit."""
+        if not scans:
+            return None
+        pts = [self._beams(r, a, sensor_offset, beams) for r, a in scans]
+        bx = np.concatenate([p[0] for p in pts])
+        by = np.concatenate([p[1] for p in pts])
+        if bx.size < 30:
+            return None
+        e = self.estimate()
+        best = np.array([e.x, e.y, e.yaw])
+
+        def score(poses: np.ndarray) -> np.ndarray:
+            return self._field(poses, bx, by, True).sum(axis=1)
+
+        cur = float(score(best[None, :])[0])
+        step = np.array([0.01, 0.01, math.radians(0.3)])
+        offs = np.array([(i, j, k) for i in (-1, 0, 1) for j in (-1, 0, 1) for k in (-1, 0, 1) if (i, j, k) != (0, 0, 0)],
+                        dtype=float)
+        for _ in range(60):
+            cand = best[None, :] + offs * step[None, :]
+            sc = score(cand)
+            i = int(np.argmax(sc))
+            if sc[i] > cur + 1e-9:
+                best, cur = cand[i], float(sc[i])
+                continue
+            if step[0] <= 0.001:
+                break
+            step = step / 2
+        dx, dy, dth = best[0] - e.x, best[1] - e.y, float(_wrap(best[2] - e.yaw))
+        if math.hypot(dx, dy) > max_shift or abs(dth) > max_turn:
+            return None
+        self.p[:, 0] += dx
+        self.p[:, 1] += dy
+        self.p[:, 2] = _wrap(self.p[:, 2] + dth)
+        return float(best[0]), float(best[1]), float(_wrap(best[2]))
+
     def _resample(self, n: int | None = None) -> None:
         """Low-variance resampling (to ``n`` particles), plus a little roughening so the cloud
         never collapses."""

@@ -5,7 +5,8 @@ tasks) and is stepped by the backend once per tick, after the tick's physics: it
 wheel odometry (and the IMU's yaw rate when the robot has one) into the particle filter and
 weighs the particles by a lidar scan whenever the base has moved enough (AMCL's
 ``update_min_d``/``update_min_a``), plus a few updates when the base comes to rest (they average
-the scan noise where the robot stops, which is where arrival is judged) and a consistency check
+the scan noise where the robot stops, which is where arrival is judged), each few of them followed
+by a scan-to-map refinement of the estimate with the scans taken at rest, and a consistency check
 of the estimate against a scan every ``check_period`` seconds at rest. ``robot.base.pose`` is its
 estimate; nothing in it reads the simulator's truth.
 
@@ -45,6 +46,10 @@ class LocaliserConfig:
     update_min_a: float = 0.05
     rest_updates: int = 10
     """Updates taken at rest after the base stops."""
+    refine_at: tuple[int, ...] = (7, 4, 0)
+    """After these rest updates (counted down) the estimate is refined against the map with the
+    last ``refine_scans`` scans at rest (:meth:`MonteCarloLocalizer.refine`)."""
+    refine_scans: int = 5
     check_period: float = 0.5
     """Seconds between consistency checks while standing."""
     lost_consistency: float = 0.55
@@ -84,6 +89,8 @@ class Localiser:
         self._converged = 0
         self.updates = 0
         self.relocalisations = 0
+        self.refinements = 0
+        self._rest_scans: list[tuple[np.ndarray, np.ndarray]] = []
         if odometry is not None:
             self._odom = self._odom_at_init = odometry
             if self.mcl is not None:
@@ -101,6 +108,7 @@ class Localiser:
             self.mcl.roughening = (0.004, 0.004)
             self.state = TRACKING
             self._rest_left = self.cfg.rest_updates
+            self._rest_scans = []
 
     def global_localisation(self, keep_estimate: bool = False) -> None:
         """Forget the pose: particles over the whole free space (amcl's ``global_localization``).
@@ -130,6 +138,7 @@ class Localiser:
             self._odom_at_init = odometry
         if self._moving and not moved:
             self._rest_left = self.cfg.rest_updates  # just stopped: refine where we stand
+            self._rest_scans = []
         self._moving = moved
         if self.mcl is None:
             self._dead_reckon()
@@ -148,6 +157,10 @@ class Localiser:
                 self.updates += 1
             if rest:
                 self._rest_left -= 1
+                self._rest_scans = [*self._rest_scans[-(self.cfg.refine_scans - 1):], (s.ranges, s.angles)]
+                if self.state == TRACKING and self._rest_left in self.cfg.refine_at:
+                    if mcl.refine(self._rest_scans, self.offset) is not None:
+                        self.refinements += 1
         self._last_check = now
         self.consistency = mcl.consistency(s.ranges, s.angles, self.offset)
         self._judge(now)

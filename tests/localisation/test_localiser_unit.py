@@ -114,3 +114,36 @@ def test_unmapped_space_is_no_evidence_against_the_estimate(flat_map):
     assert np.mean(d <= mcl.inlier_dist) < 0.8, "the scan should look into the unmapped room"
     for wrong in ((1.0, 1.0, 0.0), (2.0, 3.0, 0.5), (1.5, 2.0, 1.2)):
         assert mcl.consistency(s.ranges, s.angles, offset, wrong) < 0.55, wrong
+
+
+def test_refinement_at_rest_finds_the_maximum_of_the_scans_likelihood(flat_map):
+    """Started 2 cm and 1 degree off, the refinement moves the cloud onto the pose where the
+    likelihood field of the scans taken at rest peaks (checked on a 2 mm grid around it); a fit
+    farther than the allowed shift is refused and leaves the cloud where it was."""
+    truth = (2.0, 1.6, 0.4)
+    world = FakeWorld(two_rooms(), 0.02, truth, seed=4, localiser_map=flat_map)
+    offset = world.base.localiser.offset
+    scans = []
+    for _ in range(3):
+        s = world.robot.lidar.scan()
+        scans.append((s.ranges, s.angles))
+    mcl = MonteCarloLocalizer(flat_map, seed=0)
+    mcl.initialise((truth[0] + 0.02, truth[1] - 0.015, truth[2] + math.radians(1.0)), 0.005, 0.005)
+    before = mcl.estimate()
+    got = mcl.refine(scans, offset)
+    assert got is not None
+    after = mcl.estimate()
+    assert math.isclose(after.x - before.x, got[0] - before.x, abs_tol=1e-9)  # the cloud moved with it
+    bx = np.concatenate([mcl._beams(r, a, offset, 360)[0] for r, a in scans])
+    by = np.concatenate([mcl._beams(r, a, offset, 360)[1] for r, a in scans])
+    d = np.arange(-0.01, 0.0101, 0.002)
+    X, Y = np.meshgrid(d, d)
+    grid = np.column_stack([got[0] + X.ravel(), got[1] + Y.ravel(), np.full(X.size, got[2])])
+    field = mcl._field(grid, bx, by, True).sum(axis=1)
+    at = mcl._field(np.array([got]), bx, by, True).sum()
+    assert at >= field.max() - 1e-6 * abs(at)
+    # a start the search would have to leave by more than max_shift: refused, cloud unchanged
+    mcl.initialise((truth[0] + 0.03, truth[1], truth[2]), 0.002, 0.002)
+    far = mcl.estimate()
+    assert mcl.refine(scans, offset, max_shift=0.005) is None
+    assert mcl.estimate().x == far.x
