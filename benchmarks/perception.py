@@ -408,6 +408,12 @@ def speed(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
     """Per-object cloud + pose time, ours beside Open3D on the same crops."""
     lib = load_library(ROOT / "sim" / "worlds" / "apartment.yaml")
     ours_pca, ours_icp, ours_tracked, o3d_ms = [], [], [], []
+    # CPU time of this thread beside the wall clock: on a shared machine the wall clock counts the
+    # time other processes held the core (and Open3D's own helper threads are not in its figure)
+    cpu_pca: list[float] = []
+    cpu_icp: list[float] = []
+    cpu_tracked: list[float] = []
+    cpu_o3d: list[float] = []
     o3d = None
     o3d_note = ""
     if not args.no_open3d:
@@ -424,17 +430,20 @@ def speed(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
         tracker.update(pts)
         for name, box, _ in object_boxes(fr):
             cls = lib.get(name)
-            for store, kw in ((ours_pca, {"tracker": None, "refine": "pca"}), (ours_tracked, {"tracker": tracker, "refine": "pca"}),
-                              (ours_icp, {"tracker": tracker, "refine": "icp"})):
-                t0 = time.perf_counter()
+            for store, cpu, kw in ((ours_pca, cpu_pca, {"tracker": None, "refine": "pca"}),
+                                   (ours_tracked, cpu_tracked, {"tracker": tracker, "refine": "pca"}),
+                                   (ours_icp, cpu_icp, {"tracker": tracker, "refine": "icp"})):
+                t0, c0 = time.perf_counter(), time.thread_time()
                 oc = object_cloud(fr.image, box, fr.T_cam, tracker=kw["tracker"])
                 if oc is not None:
                     object_pose(name, oc, fr.T_cam, cls, refine=kw["refine"])  # type: ignore[arg-type]
                 store.append((time.perf_counter() - t0) * 1e3)
+                cpu.append((time.thread_time() - c0) * 1e3)
             if o3d is not None:
-                t0 = time.perf_counter()
+                t0, c0 = time.perf_counter(), time.thread_time()
                 _o3d_object(o3d, fr.image, box, fr.T_cam, 0.01)
                 o3d_ms.append((time.perf_counter() - t0) * 1e3)
+                cpu_o3d.append((time.thread_time() - c0) * 1e3)
 
     def med(v: list[float]) -> float | None:
         return round(statistics.median(v), 2) if v else None
@@ -447,6 +456,10 @@ def speed(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
         {"metric": "per-object cloud + pose (ms), ours: tracked planes + model ICP", "value": med(ours_icp), "p90": round(_pct(ours_icp, 90), 2)},
         {"metric": "per-object cloud + pose (ms), Open3D: segment_plane + cluster_dbscan + mean/cov", "value": med(o3d_ms),
          "p90": round(_pct(o3d_ms, 90), 2) if o3d_ms else None, "note": o3d_note},
+        {"metric": "  the same, CPU time of the thread (ms): ours PCA / tracked + PCA / tracked + model ICP (the detect_objects default)",
+         "value": " / ".join(str(med(v)) for v in (cpu_pca, cpu_tracked, cpu_icp)), "p90": round(_pct(cpu_icp, 90), 2) if cpu_icp else None,
+         "target": TARGETS["object_ms"], "ok": bool(cpu_icp) and statistics.median(cpu_icp) <= TARGETS["object_ms"]},
+        {"metric": "  the same, CPU time of the thread (ms): Open3D (its helper threads not counted)", "value": med(cpu_o3d)},
     ]
     return rows
 

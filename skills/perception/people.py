@@ -471,14 +471,17 @@ class PeopleDetector:
             lower = (pts[:, 2] < 0.42) & (pts[:, 2] > 0.05)
             stand_in = f.dark[parts.mask] if f.dark is not None else np.zeros(len(pts), bool)
             real = lower & ~stand_in
-            limit = 0.21
+            # seated shins are a thigh's length out (0.35 m or more in the dev scenes, children
+            # included); standing legs stay within 0.15 m, or 0.3 m on stand-in depth
+            limit = 0.25
             if real.sum() >= 25:
                 reach = float(np.percentile(horiz[real], 80))
             else:
                 # dark trousers have no depth: their stand-in depth (the nearest body pixel's, often
                 # the torso's front) puts standing legs a little further out, hence the wider limit
                 reach = float(np.percentile(horiz[lower], 80)) if lower.sum() >= 25 else None
-                limit = 0.22
+                limit = 0.32
+            feats["reach_real"] = bool(real.sum() >= 25)
             feats["lower_reach"] = reach
             if reach is None:
                 sitting = (top + 0.02) / h_head < 0.8
