@@ -148,6 +148,31 @@ def _image_jitter(img: np.ndarray, rng: np.random.Generator) -> np.ndarray:
     return np.clip(img, 0, 255).astype(np.uint8)
 
 
+def class_geometry(model) -> list[float]:  # type: ignore[no-untyped-def]
+    """An object model's footprint (length >= width) and height as built (``sim/objects.py``), in metres:
+    what the default detector's size check compares its depth measurements with (a utensil's parts
+    are half its bounding box tall; a banana is a lying capsule)."""
+    sx, sy, sz = model.size
+    if model.shape == "utensil":
+        sz = sz / 2
+    elif model.shape == "capsule" and sx >= sz:
+        sy = sz = min(sy, sz)
+    elif model.shape in ("cylinder", "plate", "sphere"):
+        sy = sx
+        if model.shape == "sphere":
+            sz = sx
+    return [round(float(max(sx, sy)), 4), round(float(min(sx, sy)), 4), round(float(sz), 4)]
+
+
+def size_siblings(library: dict) -> list[list[str]]:  # type: ignore[type-arg]
+    """Groups of library classes of one shape and one colour (spoon, fork and knife): only their
+    size tells them apart, which the default detector measures in the depth image."""
+    groups: dict[tuple, list[str]] = {}
+    for name, m in library.items():
+        groups.setdefault((m.shape if m.shape != "card" else "box", str(m.colour)), []).append(name)
+    return [g for g in groups.values() if len(g) > 1]
+
+
 def build_dataset(world_name: str, out: Path, images: int = 3000, seed: int = 0, views_per_model: int = 72,
                   backgrounds: int | None = None, val_share: float = 0.1, egl: bool = True,
                   progress: Callable[[str, int, int], None] | None = None) -> dict:
@@ -203,6 +228,8 @@ def build_dataset(world_name: str, out: Path, images: int = 3000, seed: int = 0,
     meta = {
         "path": str(out.resolve()), "train": "images/train", "val": "images/val",
         "nc": len(names), "names": names,
+        "sizes": {n: class_geometry(world.library[n]) for n in names},
+        "siblings": size_siblings(world.library),
         "homebot": {"world": world_name, "seed": seed, "images": images, "views_per_model": views_per_model,
                     "backgrounds": len(views), "renderer": rooms.renderer_name,
                     "camera": {"width": rooms.K.width, "height": rooms.K.height, "fx": rooms.K.fx}},

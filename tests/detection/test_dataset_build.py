@@ -20,6 +20,9 @@ def test_tiny_dataset_build_writes_yolo_labels(tmp_path, capsys) -> None:
     names = list(load_world("apartment").library)
     assert meta["names"] == names and meta["nc"] == len(names)
     assert meta["train"] == "images/train" and meta["val"] == "images/val"
+    # the geometry the default detector's size check compares depth measurements with
+    assert set(meta["sizes"]) == set(names) and meta["sizes"]["knife"] == [0.2, 0.02, 0.006]
+    assert ["spoon", "fork", "knife"] in meta["siblings"]
     images = sorted((out / "images" / "train").glob("*.jpg")) + sorted((out / "images" / "val").glob("*.jpg"))
     assert len(images) == 10 and len(list((out / "images" / "val").glob("*.jpg"))) == 1
     boxes = 0

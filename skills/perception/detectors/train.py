@@ -205,7 +205,8 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
             progress({"step": step, "elapsed": time.monotonic() - start, "budget": budget, "loss": ema, **parts})
     seconds = time.monotonic() - start
     torch.save(model.state_dict(), str(Path(out).with_suffix(".pt")))
-    export(model, out, names)
+    meta = yaml.safe_load(Path(data_yaml).read_text())
+    export(model, out, names, sizes=meta.get("sizes"), siblings=meta.get("siblings"))
     return {"steps": step, "crops": seen, "seconds": seconds, "loss": ema, "classes": n_classes, "images": len(samples),
             "bytes": Path(out).stat().st_size}
 
@@ -231,8 +232,11 @@ def _loss(torch, y, n_classes, heat, ind, size, off, mask, weight=None):  # type
     return loss, {"focal": focal.item(), "size": l_size.item(), "offset": l_off.item()}
 
 
-def export(model, out: Path, names: list[str]) -> None:  # type: ignore[no-untyped-def]
-    """ONNX (opset 13, fixed 1x3x240x320 input: cv2.dnn runs fixed shapes fastest) + names YAML."""
+def export(model, out: Path, names: list[str], sizes: dict | None = None,  # type: ignore[no-untyped-def]
+           siblings: list | None = None) -> None:
+    """ONNX (opset 13, fixed 1x3x240x320 input: cv2.dnn runs fixed shapes fastest) + names YAML, with
+    the classes' geometry and size siblings from the data set (``dataset build`` writes them) for
+    the detector's size check."""
     import torch
 
     model.eval()
@@ -241,5 +245,9 @@ def export(model, out: Path, names: list[str]) -> None:  # type: ignore[no-untyp
     dummy = torch.zeros(1, 3, *INPUT_HW)
     torch.onnx.export(model, (dummy,), str(out), input_names=["image"], output_names=["maps"], opset_version=13,
                       dynamo=False)
-    (out.with_suffix(".yaml")).write_text(yaml.safe_dump({"names": names, "stride": STRIDE, "input": list(INPUT_HW),
-                                                          "arch": "centernet-small"}, sort_keys=False))
+    meta = {"names": names, "stride": STRIDE, "input": list(INPUT_HW), "arch": "centernet-small"}
+    if sizes:
+        meta["sizes"] = {n: list(sizes[n]) for n in names if n in sizes}
+    if siblings:
+        meta["siblings"] = [list(g) for g in siblings]
+    (out.with_suffix(".yaml")).write_text(yaml.safe_dump(meta, sort_keys=False, default_flow_style=None))

@@ -1,0 +1,212 @@
+"""The size check: the depth image says how big a detected thing is, the object library how big each class is.
+
+An RGB detector cannot tell things apart that look alike at the camera's resolution and differ in
+size: homebot's spoon, fork and knife are the same steel shape 17, 18 and 20 cm long with 35, 30
+and 20 mm wide heads (the learned detector took most of them for one another), and a banana lying
+on a table is a yellow rounded bar like the 20 cm tall crisps box (taken for it 14 times in 20).
+The head camera is an RGB-D camera, so each candidate box is measured (after the paper's 3.1.2,
+which crops the depth image with the box too): the box's depth pixels go to the ``map`` frame
+(gravity is ``z``), the support is the lowest horizontal level well represented in the bottom of
+the box, the object is the connected part of the pixels standing above it (cut at depth jumps) that
+covers the box's centre, and its height above the support and, for flat things (the whole top in
+view), the length and width of its footprint (PCA) are compared with each class's geometry. The
+detector's class scores at the box's cell are then re-weighted by that likelihood: the score of
+classes the measurement rules out goes to the ones it allows, in proportion to the detector's own
+scores, so it only chooses among what the network already saw there. Nothing changes without a
+measurement (no depth, no pose, no support in view, nothing above it).
+
+The measured component's tight pixel box also replaces a flat object's detected box: thin things
+lying down are where a stride-4 box regression is loosest, and their pixels are exactly the ones
+standing a few millimetres off the support.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from robots.hal import RGBDImage
+
+MIN_ABOVE = 0.004  # m: a pixel this far above the support belongs to something standing on it (depth noise ~1 mm at 0.8 m)
+FLAT = 0.03  # m: a thing this flat is boxed by its measured pixels (its box the loosest the network makes)
+LOW = 0.05  # m: things up to this tall show their whole footprint from the head camera's height
+LENGTH_BIAS, WIDTH_BIAS = 0.985, 0.92  # measured / true footprint (percentile extents; edge pixels within 4 mm lost)
+
+
+@dataclass(frozen=True)
+class Measurement:
+    """What the depth image says about the thing in a box (metres; ``box`` in pixels)."""
+
+    height: float
+    length: float
+    width: float
+    box: tuple[float, float, float, float]
+    points: int
+
+
+def usable(image: RGBDImage) -> bool:
+    """A capture with depth and a camera pose in a gravity-aligned frame (not the identity of a bare PNG)."""
+    d = image.depth
+    return (d is not None and d.shape == image.rgb.shape[:2] and image.pose is not None
+            and not np.allclose(image.pose, np.eye(4)) and bool(np.isfinite(d[::16, ::16]).any()))
+
+
+def measure(image: RGBDImage, box: tuple[float, float, float, float], margin: float = 0.2,
+            max_points: int = 6000) -> Measurement | None:
+    """Height above the support, footprint length and width, and the tight box of the object in ``box``.
+
+    A flat thing whose measured part reaches the edge of the region looked at (a box the network
+    put on one end of a knife) is measured again over its whole extent."""
+    m, cut = _measure(image, box, margin, max_points)
+    if m is not None and cut and m.height <= FLAT:
+        x0, y0, x1, y1 = m.box
+        pad = 0.5 * max(x1 - x0, y1 - y0) + 8
+        again, _ = _measure(image, (x0 - pad, y0 - pad, x1 + pad, y1 + pad), 0.0, 2 * max_points, centre=m.box, cover=0.0)
+        if again is not None and again.height <= FLAT:
+            return again
+    return m
+
+
+def _measure(image: RGBDImage, box: tuple[float, float, float, float], margin: float, max_points: int,
+             centre: tuple[float, float, float, float] | None = None, cover: float = 0.08) -> tuple[Measurement | None, bool]:
+    depth, K, T = image.depth, image.intrinsics, image.pose
+    H, W = depth.shape
+    x0, y0, x1, y1 = box
+    bw, bh = x1 - x0, y1 - y0
+    if bw < 2 or bh < 2:
+        return None, False
+    ex0, ey0 = int(max(0, x0 - margin * bw)), int(max(0, y0 - margin * bh))
+    ex1, ey1 = int(min(W, math.ceil(x1 + margin * bw))), int(min(H, math.ceil(y1 + margin * bh)))
+    step = max(1, math.ceil(math.sqrt((ex1 - ex0) * (ey1 - ey0) / max_points)))
+    z = depth[ey0:ey1:step, ex0:ex1:step]
+    gh, gw = z.shape
+    if gh < 3 or gw < 3:
+        return None, False
+    us = (ex0 + step * np.arange(gw, dtype=np.float32))[None, :]
+    vs = (ey0 + step * np.arange(gh, dtype=np.float32))[:, None]
+    ok = np.isfinite(z) & (z > 0)
+    if ok.sum() < 30:
+        return None, False
+    zz = np.where(ok, z, 0.0).astype(np.float32)
+    R, t = T[:3, :3], T[:3, 3]
+    # height in the map frame of every pixel: row 2 of R applied to the optical-frame point
+    xc, yc = (us - K.cx) / K.fx * zz, (vs - K.cy) / K.fy * zz
+    hz = R[2, 0] * xc + R[2, 1] * yc + R[2, 2] * zz + t[2]
+    mid = ok[int(0.25 * gh):max(int(0.25 * gh) + 1, int(0.75 * gh)), int(0.25 * gw):max(int(0.25 * gw) + 1, int(0.75 * gw))]
+    middle = hz[int(0.25 * gh):max(int(0.25 * gh) + 1, int(0.75 * gh)), int(0.25 * gw):max(int(0.25 * gw) + 1, int(0.75 * gw))][mid]
+    support = _support(hz[ok], float(np.median(middle)) if len(middle) else float(np.median(hz[ok])))
+    if support is None:
+        return None, False
+    above = ok & (hz > support + MIN_ABOVE) & (hz < support + 0.6)
+    # cut the mask where the depth jumps (a shelf's edge, the sink's rim in front of the basin)
+    jump = 0.01 + 0.01 * zz
+    edge = np.zeros_like(above)
+    edge[:, :-1] |= np.abs(np.diff(zz, axis=1)) > jump[:, :-1]
+    edge[:-1, :] |= np.abs(np.diff(zz, axis=0)) > jump[:-1, :]
+    mask = (above & ~edge).astype(np.uint8)
+    if step == 1:  # close one-pixel gaps (a knife's 6 mm handle is 4 pixels wide at 0.8 m, its depth noisy)
+        mask = cv2.morphologyEx(mask, cv2.MORPH_CLOSE, np.ones((3, 3), np.uint8)) & (ok & ~edge).astype(np.uint8)
+    n, labels = cv2.connectedComponents(mask, connectivity=8)
+    if n <= 1:
+        return None, False
+    # the component covering most of the box's central part (or of ``centre``) is the object
+    if centre is None:
+        cx0, cy0, cx1, cy1 = x0 + 0.25 * bw, y0 + 0.25 * bh, x1 - 0.25 * bw, y1 - 0.25 * bh
+    else:
+        cx0, cy0, cx1, cy1 = centre
+    cu0, cu1 = int((cx0 - ex0) / step), int(math.ceil((cx1 - ex0) / step))
+    cv0, cv1 = int((cy0 - ey0) / step), int(math.ceil((cy1 - ey0) / step))
+    centre = labels[max(0, cv0):max(cv0 + 1, cv1), max(0, cu0):max(cu0 + 1, cu1)]
+    counts = np.bincount(centre.ravel(), minlength=n)
+    counts[0] = 0
+    k = int(np.argmax(counts))
+    if counts[k] < 4:
+        return None, False
+    comp = labels == k
+    if comp.sum() < 8 or comp.sum() * step * step < cover * bw * bh:
+        return None, False  # a speck, not the thing the box is on (a postcard is below MIN_ABOVE)
+    hv = hz[comp]
+    height = float(np.percentile(hv, 97) - support)
+    px = R[0, 0] * xc + R[0, 1] * yc + R[0, 2] * zz
+    py = R[1, 0] * xc + R[1, 1] * yc + R[1, 2] * zz
+    xy = np.stack([px[comp], py[comp]], 1)
+    xy -= xy.mean(0)
+    _, vec = np.linalg.eigh(np.cov(xy.T) + 1e-12 * np.eye(2))
+    a, b = xy @ vec[:, 1], xy @ vec[:, 0]
+    a1, a99 = np.percentile(a, (1, 99))
+    b2, b98 = np.percentile(b, (2, 98))
+    length, width = float(a99 - a1), float(b98 - b2)
+    rows, cols = np.nonzero(comp)
+    tight = (float(ex0 + step * cols.min()), float(ey0 + step * rows.min()),
+             float(min(W, ex0 + step * (cols.max() + 1))), float(min(H, ey0 + step * (rows.max() + 1))))
+    cut = bool(rows.min() == 0 and ey0 > 0 or cols.min() == 0 and ex0 > 0
+               or rows.max() == gh - 1 and ey1 < H or cols.max() == gw - 1 and ex1 < W)
+    return Measurement(height, length, width, tight, int(comp.sum())), cut
+
+
+def _support(heights: np.ndarray, middle: float) -> float | None:
+    """The surface the thing stands on: of the height levels (1 cm bins) holding a sixth of the pixels
+    around and in the box, the lowest one up to 25 cm below ``middle`` (the median height of the
+    box's central part) -- not the rim of a sink in front of its basin, not the floor seen past a
+    table's edge, nor the top of the thing itself."""
+    if len(heights) < 15:
+        return None
+    lo = float(heights.min())
+    bins = np.floor((heights - lo) / 0.01).astype(np.int64)
+    counts = np.bincount(bins)
+    pair = counts + np.append(counts[1:], 0)  # a level straddling two bins
+    for i in np.nonzero(pair >= len(heights) / 6)[0]:
+        level = float(np.median(heights[(bins == i) | (bins == i + 1)]))
+        if middle - 0.25 <= level <= middle + 0.005:
+            return level
+    return None
+
+
+def likelihood(m: Measurement, size: tuple[float, float, float]) -> float:
+    """How well a measurement fits a class of footprint ``size[0] x size[1]`` (length >= width) and
+    height ``size[2]``. Height always; the footprint only for low things, whose whole top is in view.
+    Each is one-sided: part of a thing can be hidden (the rim of the sink covers a knife's end, the
+    top of a bottle leaves the image), so a measure may fall short of the model's far more easily
+    than exceed it."""
+    length, width, height = size
+    like = _side(m.height - height, 0.005 + 0.06 * height, 0.006 + 0.15 * height)
+    if height <= LOW and m.height <= LOW:
+        like *= _side(m.length - LENGTH_BIAS * length, 0.002 + 0.005 * length, 0.01 + 0.3 * length)
+        # a long thin thing seen whole (its full length) is as wide as it is; seen in part, it may be narrower
+        whole = length >= 3 * width and m.length >= 0.9 * LENGTH_BIAS * length
+        like *= _side(m.width - WIDTH_BIAS * width, 0.0015 + 0.03 * width, (0.001 + 0.03 * width) if whole else (0.004 + 0.1 * width))
+    return max(like, 1e-9)
+
+
+def _side(d: float, above: float, below: float) -> float:
+    return math.exp(-0.5 * (d / (above if d > 0 else below)) ** 2)
+
+
+PRIOR = 0.01
+"""Share of the place's score every class gets before the measurement is weighed in: a class the
+network barely scored (a knife whose end the sink's rim hides) can still win where the depth rules
+everything else out."""
+
+
+def reweigh(heat: np.ndarray, likes: np.ndarray, groups: list[np.ndarray] = ()) -> np.ndarray | None:
+    """Class scores at one place given the size likelihoods. The place's score (how sure the network
+    is that something is there) goes to the most probable class given the measurement (the
+    network's scores as the prior, the measurement as the likelihood), the other classes keep their
+    posterior's share of it: with every likelihood equal the scores are the network's own.
+
+    The place's score is the network's best class score, or, when the winner has size siblings
+    (``groups``: classes of one shape and colour, which only size tells apart), the chance that it
+    is any of them: a network that cannot tell a spoon from a fork gives each a third, and the
+    measurement says which. None when nothing fits (no information)."""
+    best = float(heat.max())
+    if best <= 0 or float(likes.max()) < 1e-3:
+        return None
+    post = (heat + PRIOR * best) * likes
+    winner = int(np.argmax(post))
+    for g in groups:
+        if winner in g:
+            best = max(best, 1.0 - float(np.prod(1.0 - heat[g])))
+    return best * post / float(post[winner])

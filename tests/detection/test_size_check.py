@@ -1,0 +1,107 @@
+"""The default detector's size check on synthetic depth: a spoon, fork and knife (homebot's utensil
+shape: a handle and a head, one steel colour, 17/18/20 cm long) lying on a flat basin floor are
+measured from a depth image the way the head camera sees into the sink, each is told from the
+other two, and the decoding gives a place the network scored as "some cutlery" to the class the
+depth says, with the utensil's own pixels as its box. No renderer, no torch: rays against planes."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from robots.hal import CameraIntrinsics, RGBDImage
+from skills.perception.detectors.centernet import decode_centernet, decode_checked
+from skills.perception.detectors.sizecheck import likelihood, measure, reweigh, usable
+
+K = CameraIntrinsics.from_fov(640, 480, 1.047)
+FLOOR = 0.72  # the sink basin's floor height (m)
+UTENSILS = {"spoon": (0.17, 0.035, 0.012), "fork": (0.18, 0.03, 0.012), "knife": (0.20, 0.02, 0.012)}
+SIZES = np.array([[0.17, 0.035, 0.006], [0.18, 0.03, 0.006], [0.2, 0.02, 0.006], [0.15, 0.06, 0.2]])  # + crisps
+NAMES = ["spoon", "fork", "knife", "crisps"]
+
+
+def _look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
+    z = (target - eye) / np.linalg.norm(target - eye)
+    x = np.cross(z, [0.0, 0.0, 1.0])
+    x /= np.linalg.norm(x)
+    T = np.eye(4)
+    T[:3, 0], T[:3, 1], T[:3, 2], T[:3, 3] = x, np.cross(z, x), z, eye
+    return T
+
+
+def _scene(label: str, yaw: float, centre=(0.0, 0.0), noise: float = 0.0008, seed: int = 0) -> RGBDImage:
+    """Depth of one utensil (sim/objects.py's parts: handle 0.7 L x 0.3 W, head 0.3 L x W, half the
+    bounding box tall) on the floor, from 1.33 m high and 0.55 m back, looking down at it."""
+    L, W, H = UTENSILS[label]
+    h = H / 2
+    eye = np.array([centre[0] - 0.55, centre[1], 1.33])
+    T = _look_at(eye, np.array([centre[0], centre[1], FLOOR]))
+    v, u = np.mgrid[0:480, 0:640].astype(float)
+    rays = np.stack([(u - K.cx) / K.fx, (v - K.cy) / K.fy, np.ones_like(u)], -1) @ T[:3, :3].T  # map frame, z = 1 optical
+    depth = (FLOOR - eye[2]) / rays[..., 2]  # optical depth to the floor
+    t_top = (FLOOR + h - eye[2]) / rays[..., 2]
+    px, py = eye[0] + t_top * rays[..., 0] - centre[0], eye[1] + t_top * rays[..., 1] - centre[1]
+    a = math.cos(yaw) * px + math.sin(yaw) * py  # along the utensil
+    b = -math.sin(yaw) * px + math.cos(yaw) * py
+    head = 0.3 * L
+    on = ((a >= -L / 2) & (a < L / 2 - head) & (np.abs(b) <= 0.15 * W)) | ((a >= L / 2 - head) & (a <= L / 2) & (np.abs(b) <= W / 2))
+    depth = np.where(on, t_top, depth).astype(np.float32)
+    depth += np.random.default_rng(seed).normal(0, noise, depth.shape).astype(np.float32)
+    return RGBDImage(np.full((480, 640, 3), 128, np.uint8), depth, K, T), on
+
+
+def _box(mask: np.ndarray) -> tuple[float, float, float, float]:
+    ys, xs = np.nonzero(mask)
+    return float(xs.min()), float(ys.min()), float(xs.max() + 1), float(ys.max() + 1)
+
+
+@pytest.mark.parametrize("label", list(UTENSILS))
+@pytest.mark.parametrize("yaw", [0.4, 1.9])
+def test_a_utensil_is_measured_and_told_from_the_other_two(label: str, yaw: float) -> None:
+    image, on = _scene(label, yaw, seed=int(10 * yaw))
+    truth = _box(on)
+    m = measure(image, truth)
+    L, W, H = UTENSILS[label]
+    assert m is not None
+    assert m.height == pytest.approx(H / 2, abs=0.004)
+    assert m.length == pytest.approx(L, abs=0.01) and m.width == pytest.approx(W, abs=0.005)
+    assert np.allclose(m.box, truth, atol=3)  # the measured pixels are the utensil's
+    likes = [likelihood(m, tuple(g)) for g in SIZES]
+    assert NAMES[int(np.argmax(likes))] == label
+    assert likes[3] < 1e-3  # a 20 cm tall box is ruled out by the height alone
+
+
+def test_decoding_gives_a_place_scored_as_some_cutlery_to_the_class_the_depth_says() -> None:
+    image, on = _scene("knife", 0.8, seed=3)
+    x0, y0, x1, y1 = _box(on)
+    maps = np.zeros((len(NAMES) + 4, 60, 80), np.float32)
+    cy, cx = int((y0 + y1) / 2 / 8), int((x0 + x1) / 2 / 8)  # stride 4 on the half-size frame: 8 px
+    maps[0, cy, cx], maps[1, cy, cx], maps[2, cy, cx] = 0.30, 0.35, 0.05  # the network's guess: a fork, maybe a spoon
+    maps[4, cy, cx], maps[5, cy, cx] = math.log(4.0), math.log(4.0)  # a loose 32 x 32 px box
+    plain = decode_centernet(maps, NAMES, 4, 0.2, scale=(2.0, 2.0))
+    assert plain[0][0] == "fork"
+    checked = decode_checked(maps, NAMES, SIZES, image, 4, 0.2, scale=(2.0, 2.0), siblings=[np.array([0, 1, 2])])
+    label, score, box = checked[0]
+    assert label == "knife"
+    assert score == pytest.approx(1 - 0.70 * 0.65 * 0.95, abs=0.01)  # the chance it is one of the three
+    assert np.allclose(box, (x0, y0, x1, y1), atol=3)
+    assert all(s < 0.2 * score for lab, s, _ in checked[1:] if lab in ("spoon", "fork"))
+
+
+def test_equal_likelihoods_keep_the_network_scores_and_a_ruled_out_class_hands_on_its_score() -> None:
+    heat = np.array([0.5, 0.2, 0.1, 0.0])
+    same = reweigh(heat, np.ones(4))
+    assert same is not None and np.allclose(same, heat, atol=0.01)
+    banana_or_crisps = np.array([0.28, 0.44, 0.02])  # banana, crisps, lemon
+    out = reweigh(banana_or_crisps, np.array([0.9, 1e-4, 0.05]))
+    assert out is not None and out[0] == pytest.approx(0.44) and out[1] < 0.01
+    assert reweigh(heat, np.full(4, 1e-6)) is None  # nothing fits: no information
+
+
+def test_without_depth_or_pose_the_check_stands_aside() -> None:
+    image, _ = _scene("fork", 0.3)
+    assert usable(image)
+    assert not usable(RGBDImage(image.rgb, np.full((480, 640), np.nan, np.float32), K, image.pose))
+    assert not usable(RGBDImage(image.rgb, image.depth, K, np.eye(4)))  # a bare PNG's pose
