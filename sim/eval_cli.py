@@ -132,6 +132,14 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
             name = str(t.args.get("door") or f"{t.args.get('to')} door")
             if name in backend.world.doors:
                 backend.set_door(name, True, wedged=False)
+    for name, person in st.people.items():  # a person lying on the referee's mat lies on the floor, not at a seat's height
+        pbp = backend.world.people.get(name)
+        if pbp is not None and str(person.get("seat", "")).startswith("referee mat"):
+            from sim.people import base_height
+
+            pbp.seat = 0.01
+            (x, y, _z), orn = backend.pc.getBasePositionAndOrientation(pbp.body)
+            backend.pc.resetBasePositionAndOrientation(pbp.body, (x, y, base_height(pbp.spec, 0.01)), orn)
     try:
         truth = Truth(backend, st.data)
         queue = TaskQueue(task_factory(default_tasks_dir()), tasks, policy="abort-rest", name="command")

@@ -9,7 +9,8 @@ after a short delay - the robot never reads an agent. What they do:
 - say what they would like ("Which drink would you like?" -> "I would like a cola.");
 - ask a quiz question of the generator when invited ("Please ask me your question.");
 - walk behind the robot when it says "follow me", keeping ~1 m and stopping when it stops;
-- walk to a room (through the doorways) when the robot says it will follow them "to the <room>";
+- walk to a room (through the doorways) when the robot says it will follow them "to the <room>"
+  (to a room next to theirs when it only says "please walk ahead");
 - take an object held out to them ("Please take it"): once the hand opens, the object nearest
   their hand goes into it and moves with them;
 - say what they want done when asked ("What can I do for you?" -> their ``request``, set by the
@@ -57,6 +58,7 @@ class PersonAgent:
     asked: list[str] = field(default_factory=list)
     said: list[str] = field(default_factory=list)
     request: str | None = None  # what they ask the robot to do (EGPSR), when the episode gives one
+    walked_to: str | None = None  # the room they walked to when the robot said it would follow them
 
 
 class PeopleAgents:
@@ -69,6 +71,7 @@ class PeopleAgents:
         qs = quiz_questions()
         self.agents: dict[str, PersonAgent] = {
             n: PersonAgent(n, wants=rng.choice(drinks), question=rng.choice(qs)) for n in backend.world.people}
+        self._rng = random.Random(seed + 7)
         self._last_robot: tuple[float, float] | None = None
         self._still = 0.0
         backend.robot.speech.listeners.append(self.hear)
@@ -130,9 +133,13 @@ class PeopleAgents:
             a.mode = "guided"
         elif "follow you" in low:
             m = re.search(r"to the ([a-z ]+?)[.!]?$", low)
-            if m and m.group(1) in self.b.spec.geometry.floorplan.rooms:
-                a.route = self.route_to(name, m.group(1))
+            room = m.group(1) if m and m.group(1) in self.b.spec.geometry.floorplan.rooms else None
+            if room is None:  # "please walk ahead": they go where they were going, a room next to theirs
+                room = self._next_room(name)
+            if room is not None:
+                a.route = self.route_to(name, room)
                 a.mode = "walking"
+                a.walked_to = room
         elif "take it" in low or "here is" in low:
             a.offered_at = self.b.time
 
@@ -142,6 +149,15 @@ class PeopleAgents:
             if r.min[0] <= x <= r.max[0] and r.min[1] <= y <= r.max[1]:
                 return room
         return None
+
+    def _next_room(self, name: str) -> str | None:
+        """A room through a doorway of the person's room (seeded), where they walk when no room was said."""
+        fp = self.b.spec.geometry.floorplan
+        x, y, _ = self.position(name)
+        here = self.room_of(x, y)
+        nxt = sorted({(d.between[1] if d.between[0] == here else d.between[0]) for d in fp.doorways if here in d.between} - {here, None})
+        nxt = [r for r in nxt if r in fp.rooms]
+        return self._rng.choice(nxt) if nxt else None
 
     def route_to(self, name: str, room: str) -> list[tuple[float, float]]:
         """Waypoints through the doorways (breadth first over the rooms) to the room's centre."""

@@ -171,7 +171,7 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
             g = args.get("gesture")
             p["gesture"] = GESTURES.get(str(g), "waving" if g else p.get("gesture", "none")) if g else "none"
             if args.get("pose") in ("sitting", "lying"):
-                p["posture"] = "standing"  # a seat is needed to sit: staged standing (the check says so)
+                _seat(d, p, where, str(args["pose"]), (x, y, yaw), people)
             if args.get("color") or args.get("clothes"):
                 cl = dict(p.get("clothing", {}))
                 if args.get("color"):
@@ -181,6 +181,62 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
                 p["clothing"] = cl
             st.people[p["name"]] = p
     return st
+
+
+SEATS = {"sitting": ("couch", "chair"), "lying": ("bed",)}
+
+
+def _seat(d: dict, p: dict, where: str, posture: str, spot: tuple[float, float, float], people: list[dict]) -> None:
+    """Seat (or lay down) a staged person as the command describes them: on a free couch or chair
+    (a bed to lie on) when the command names that piece or a room that has one, else on a chair
+    (a mat on the floor to lie on) the referee brings to the spot by the place named - a person
+    staged standing never matched "the sitting person" (eval seed 308)."""
+    furn = {f["name"]: f for f in d.get("furniture", [])}
+    taken = {q.get("seat") for q in people if q is not p}
+    room = p["room"]
+    piece = furn.get(where) if furn.get(where, {}).get("kind") in SEATS[posture] else None
+    if piece is None and where in d["floorplan"]["rooms"]:
+        piece = next((f for f in d.get("furniture", []) if f.get("room") == room and f.get("kind") in SEATS[posture]
+                      and f["name"] not in taken), None)
+    if piece is None:  # the referee brings a chair (a mat to lie on) to the spot
+        x, y, yaw = spot
+        n = sum(1 for f in d.get("furniture", []) if f["name"].startswith("referee "))
+        if posture == "sitting":
+            piece = {"name": f"referee chair {n + 1}", "kind": "chair", "room": room, "pose": [x, y, yaw], "size": [0.5, 0.5, 0.9],
+                     "colour": "black"}
+        else:
+            piece = {"name": f"referee mat {n + 1}", "kind": "doormat", "room": room, "pose": [x, y, _lying_yaw(d, room, x, y, yaw)],
+                     "size": [1.9, 0.8, 0.01], "colour": "blue"}
+        d.setdefault("furniture", []).append(piece)
+    px, py, pyaw = piece["pose"]
+    c, sn = math.cos(math.radians(pyaw)), math.sin(math.radians(pyaw))
+    ahead = {"couch": 0.15, "chair": 0.03}.get(piece["kind"], 0.05)  # as the world generator seats people
+    p.update({"posture": posture, "seat": piece["name"], "pose": [round(px + ahead * c, 3), round(py + ahead * sn, 3), pyaw]})
+
+
+def _lying_yaw(d: dict, room: str, x: float, y: float, facing: float) -> float:
+    """A heading along which a 1.9 m x 0.8 m mat centred at (x, y) lies inside the room, clear of furniture."""
+    import numpy as np
+
+    from sim.worlds.layout import footprint, point_polygon_distance
+    from sim.worlds.schema import Furniture
+
+    r = d["floorplan"]["rooms"][room]
+    polys = []
+    for f in d.get("furniture", []):
+        if f.get("size", [0, 0, 1])[2] >= 0.05:
+            try:
+                polys.append(footprint(Furniture.model_validate(f)))
+            except Exception:  # noqa: BLE001 - a piece the schema reads differently is left out of the check
+                continue
+    for turn in (0, 90, 45, -45, 30, -30, 60, -60, 15, -15, 75, -75):
+        yaw = math.radians(facing + turn)
+        c, s = math.cos(yaw), math.sin(yaw)
+        corners = [(x + a * 0.95 * c - b * 0.4 * s, y + a * 0.95 * s + b * 0.4 * c) for a in (-1, 1) for b in (-1, 1)]
+        if all(r["min"][0] + 0.15 <= cx <= r["max"][0] - 0.15 and r["min"][1] + 0.15 <= cy <= r["max"][1] - 0.15 for cx, cy in corners) \
+                and all(point_polygon_distance(np.array(q), poly) > 0.1 for q in corners for poly in polys):
+            return round(facing + turn, 1)
+    raise Unstageable(f"no room for a person to lie down in the {room}")
 
 
 def _top_index(tasks: list[Any]) -> list[int]:
@@ -241,6 +297,8 @@ def _person_spot(d: dict, where: str, rng: random.Random) -> tuple[float, float,
             x, y = centre[0] + radius * math.cos(a), centre[1] + radius * math.sin(a)
             if not (r["min"][0] + 0.45 <= x <= r["max"][0] - 0.45 and r["min"][1] + 0.45 <= y <= r["max"][1] - 0.45):
                 continue
+            if any(math.hypot(x - f["approach"][0], y - f["approach"][1]) < 0.75 for f in d.get("furniture", []) if f.get("approach")):
+                continue  # not on a place's approach pose: the robot could not stand there (guide ended goal_occupied)
             if all(point_polygon_distance(np.array([x, y]), poly) > 0.45 for poly in polys):
                 facing = math.degrees(math.atan2(centre[1] - y, centre[0] - x)) if radius > 0 else 0.0
                 return round(x, 3), round(y, 3), round(facing, 1)
@@ -374,8 +432,16 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
         elif kind == "follow":
             to = args.get("to")
             rx, ry = truth.robot()
-            checks.append({"what": f"robot followed to the {to}", "expected": to, "observed": _room_of(d, rx, ry),
-                           "ok": to is not None and _room_of(d, rx, ry) == to})
+            if to is not None:
+                checks.append({"what": f"robot followed to the {to}", "expected": to, "observed": _room_of(d, rx, ry),
+                               "ok": _room_of(d, rx, ry) == to})
+            else:  # "follow them": they walked on to a room of their choosing; the robot is with them there
+                walker = next((a for a in truth.b.agents.agents.values() if a.walked_to), None)
+                pos = truth.person(walker.name) if walker is not None else None
+                dist = math.hypot(pos[0] - rx, pos[1] - ry) if pos is not None else float("inf")
+                checks.append({"what": "robot followed the person", "expected": "within 2.5 m of them, in their room",
+                               "observed": "nobody walked" if walker is None else f"{dist:.2f} m, {_room_of(d, rx, ry)} / {_room_of(d, *pos)}",
+                               "ok": dist <= 2.5 and _room_of(d, rx, ry) == _room_of(d, *pos)})
         elif kind == "answer":
             asked = [q for a in truth.b.agents.agents.values() for q in a.said if q.endswith("?")]
             from skills.hri.knowledge import answer_question
@@ -433,6 +499,21 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
     return checks
 
 
+def _wears(clothing: Any, color: Any, clothes: Any) -> bool:
+    """Whether a person's clothing (the world's truth) is the colour and kind a command names
+    ("wearing white shirts": colour white, a shirt; a t shirt is not a shirt)."""
+    if color:
+        want = "grey" if str(color) == "gray" else str(color)
+        if getattr(clothing, "colour", None) != want:
+            return False
+    if clothes:
+        word = " ".join(str(clothes).lower().replace("-", " ").split())
+        word = word[:-1] if word.endswith("s") and word[:-1] in CLOTHES else word
+        if CLOTHES.get(word, word) != getattr(clothing, "type", None):
+            return False
+    return True
+
+
 def _true_count(truth: Truth, args: dict) -> int | None:
     d = truth.d
     where = args.get("where")
@@ -447,6 +528,10 @@ def _true_count(truth: Truth, args: dict) -> int | None:
                 continue
             gender = GENDER.get(str(args.get("gender")))
             if gender and pbp.spec.gender != gender:
+                continue
+            if args.get("pose") in ("sitting", "standing", "lying") and pbp.spec.posture != args["pose"]:
+                continue  # "how many sitting persons": the posture the person has, not just anyone there
+            if not _wears(pbp.spec.clothing, args.get("color"), args.get("clothes")):
                 continue
             n += 1
         return n

@@ -29,9 +29,9 @@ states:
     skill: check
     params: {condition: "$what == 'persons' or $what == 'people'"}
     transitions: {succeeded: count_people, failed: name_object}
-  count_people:
-    skill: count_people
-    params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes}
+  count_people:                      # all around (people stand beside and behind the robot), each once, in the room
+    skill: count_people_around
+    params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes, room: $where}
     remap: {perception.count: count}
     transitions: {succeeded: succeeded}
   name_object:

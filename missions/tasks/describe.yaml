@@ -22,15 +22,28 @@ states:
   person_or_objects:
     skill: check
     params: {condition: "$what == 'objects' or $category != null"}
-    transitions: {succeeded: objects, failed: look_person}
-  look_person:
+    transitions: {succeeded: look_over, failed: person_given}
+  person_given:                      # "tell me the pose of the person at the sink": the one find_person found
+    skill: check
+    params: {condition: "$person != null"}
+    transitions: {succeeded: describe_given, failed: look_person}
+  describe_given:
+    skill: describe_person
+    params: {person: $person}
+    remap: {perception.description: answer}
+    transitions: {succeeded: succeeded, failed: look_person}
+  look_person:                       # all around: the person may stand beside or behind the robot
     skill: find_person
-    params: {views: 3}
+    params: {views: 9, step_deg: 40}
     transitions: {succeeded: describe_person, not_found: report}
   describe_person:
     skill: describe_person
     remap: {perception.description: answer}
     transitions: {succeeded: succeeded, failed: report}
+  look_over:                         # the head looks over the placement (several views) into memory first:
+    skill: find_object               # describe_objects reads what memory holds there ("could not see enough")
+    params: {what: $category, location: $where, navigate: false, max_views: 5}
+    transitions: {else: objects}
   objects:
     skill: describe_objects
     params: {what: $category, superlative: $property, location: $where}

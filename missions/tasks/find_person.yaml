@@ -28,9 +28,9 @@ states:
     skill: check
     params: {condition: "$count == 'all'"}
     transitions: {succeeded: look_all, failed: named}
-  look_all:
-    skill: count_people
-    params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes}
+  look_all:                          # everyone all around, each once (one view missed those beside the robot)
+    skill: count_people_around
+    params: {gesture: $gesture, pose: $pose, gender: $gender, colour: $color, clothing: $clothes, room: $where}
     remap: {perception.people: people}
     transitions: {succeeded: anyone_there}
   anyone_there:

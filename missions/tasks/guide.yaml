@@ -23,7 +23,11 @@ states:
   lead:
     skill: navigate
     params: {to: $to}
-    transitions: {succeeded: arrived, blocked: wait_and_lead, else: report}
+    transitions: {succeeded: arrived, blocked: wait_and_lead, goal_occupied: pause, else: report}
+  pause:                             # recovery: someone stands where the robot would stop; a moment, then again
+    skill: wait
+    params: {seconds: 3}
+    transitions: {else: wait_and_lead}
   wait_and_lead:                     # recovery: the way was blocked; wait, plan again
     skill: navigate
     params: {to: $to}

@@ -18,10 +18,14 @@ states:
       succeeded: succeeded
       blocked: replan              # the way stayed blocked: plan again from where the robot is
       no_valid_path: failed
-      goal_occupied: failed
+      goal_occupied: wait          # someone stands on the approach pose: give them a moment, plan again
       localisation_lost: failed
       timeout: failed
       failed: failed
+  wait:
+    skill: wait
+    params: {seconds: 3}
+    transitions: {else: replan}
   replan:
     skill: navigate
     params: {to: $to}

@@ -8,7 +8,7 @@ description: Grasp the object found (or named), re-perceiving, re-approaching, s
 inputs:
   object: {type: any, doc: "an object name, or $it"}
 outputs:
-  it: {type: any, default: null, doc: "the object as last seen"}
+  it: {type: any, doc: "the object as last seen (no default: on entry it is still what find_object saw, for the recovery)"}
 blackboard:
   name: {type: str, default: ""}
 outcomes: [succeeded, failed]
@@ -22,7 +22,15 @@ states:
     skill: find_object
     params: {what: $name, navigate: false, max_views: 3}
     remap: {object: it}
-    transitions: {succeeded: grasp, else: search_elsewhere}
+    transitions: {succeeded: grasp, else: seen_before}
+  seen_before:                       # recovery: not in view again from here, but found just before:
+    skill: check                     # pick approaches the pose seen and re-perceives it from close by
+    params: {condition: "$it != null and $it.label == $name"}
+    transitions: {succeeded: grasp_seen, failed: search_elsewhere}
+  grasp_seen:
+    skill: pick
+    remap: {object: it}
+    transitions: {succeeded: succeeded, not_reachable: reapproach, grasp_failed: reapproach, else: search_elsewhere}
   search_elsewhere:                  # recovery: it is not in view any more
     skill: find_object
     params: {what: $name, max_locations: 3}

@@ -70,6 +70,7 @@ class FollowPerson(Skill):
         self._nav: Skill | None = None
         self._goal: tuple[float, float] | None = None
         self._head = None
+        self._vel = (0.0, 0.0)  # the person's walking velocity (m/s), from successive sightings
 
     # -- sensing -------------------------------------------------------------------------
     def _look(self) -> None:
@@ -89,32 +90,50 @@ class FollowPerson(Skill):
                 people = [p for p in people if not p.signature or signature_distance(sig, p.signature) <= SAME_PERSON]
                 if not people:
                     return
-            best = min(people, key=lambda p: math.hypot(p.position[0] - self._track[0], p.position[1] - self._track[1]))
+            px, py = self.predicted()
+            best = min(people, key=lambda p: math.hypot(p.position[0] - px, p.position[1] - py))
             # the gate widens with the time since the last sighting (a person walks up to ~1 m/s)
             gate = self.params.gate + 1.0 * (self.ctx.clock.now() - self._seen_at)
-            if math.hypot(best.position[0] - self._track[0], best.position[1] - self._track[1]) > gate:
+            if math.hypot(best.position[0] - px, best.position[1] - py) > gate:
                 return  # someone else: not the person followed
         now = self.ctx.clock.now()
-        self._track = (float(best.position[0]), float(best.position[1]))
+        new = (float(best.position[0]), float(best.position[1]))
+        if self._track is not None and now - self._seen_at > 1e-6:
+            dt = now - self._seen_at
+            v = ((new[0] - self._track[0]) / dt, (new[1] - self._track[1]) / dt)
+            speed = math.hypot(*v)
+            if speed > 1.5:  # a jump of the estimate, not a walk
+                v = (v[0] * 1.5 / speed, v[1] * 1.5 / speed)
+            self._vel = (0.5 * self._vel[0] + 0.5 * v[0], 0.5 * self._vel[1] + 0.5 * v[1])
+        self._track = new
         self._person = best
         self._seen_at = now
         self.write("perception.person", best)
         if self._anchor is None or math.dist(self._anchor, self._track) > 0.3:
             self._anchor, self._anchor_t = self._track, now
 
+    def predicted(self) -> tuple[float, float]:
+        """Where the person is now if they walked on as last seen (constant velocity, at most 3 s
+        ahead): out of view behind a door frame or a corner, they are looked for and driven
+        after where they went, not where they were last (a walking person was lost at doorways)."""
+        tx, ty = self._track  # type: ignore[misc]
+        ahead = min(self.ctx.clock.now() - self._seen_at, 3.0)
+        return tx + self._vel[0] * ahead, ty + self._vel[1] * ahead
+
     def _keep_in_view(self) -> None:
         robot = self.ctx.robot
         if self._track is None or not robot.has("head"):
             return
         if self._head is None or self._head.done:
-            self._head = robot.head.look_at([self._track[0], self._track[1], 1.2])
+            px, py = self.predicted()
+            self._head = robot.head.look_at([px, py, 1.2])
 
     # -- driving -------------------------------------------------------------------------
     def _drive(self) -> float:
         from skills.navigation.skills import Navigate, NavigateParams
 
         p = self.ctx.robot.base.pose
-        tx, ty = self._track  # type: ignore[misc]
+        tx, ty = self.predicted()
         dist = math.hypot(tx - p.x, ty - p.y)
         if dist <= self.params.gap + 0.25:
             self._stop_nav()

@@ -300,3 +300,10 @@ class FollowPerson(_FollowPerson):
 
 class GoToPerson(_GoToPerson):
     """Drive to a metre in front of a person seen before, facing them (to talk or hand over)."""
+
+
+from skills.hri.count import CountPeopleAround as _CountPeopleAround  # noqa: E402
+
+
+class CountPeopleAround(_CountPeopleAround):
+    """Count the matching people all around the robot, each once, in the room named."""

@@ -110,6 +110,7 @@ class _NavSkill(Skill):
 
     def initialise(self) -> None:
         self._nav: Navigator | None = None
+        self._room: tuple[float, float, float, float] | None = None  # the room's box when the goal is a room's spot
         self._started = False
         self._failed: str | None = None
         robot = self.ctx.robot
@@ -151,6 +152,15 @@ class _NavSkill(Skill):
         nav = self._nav
         assert nav is not None
         out = nav.start(self._goal, now) if not self._started else nav.tick(now)
+        if out == "goal_occupied" and not self._started and self._room is not None:
+            # any free spot of a room will do: a person or a chair the lidar sees on the room's most
+            # open spot moves the goal to the nearest reachable free point inside the room
+            near = _nearest_free_point(nav.stats.message or "")
+            x0, y0, x1, y1 = self._room
+            if near is not None and x0 < near[0] < x1 and y0 < near[1] < y1 and math.dist(near, self._goal[:2]) < 1.5:
+                self.ctx.log(f"navigation: the room's spot is occupied; going to ({near[0]:.2f}, {near[1]:.2f}) instead")
+                self._goal = (near[0], near[1], self._goal[2])
+                out = nav.start(self._goal, now)
         self._started = True
         if out != RUNNING:
             self.outcome_msg = nav.stats.message
@@ -183,6 +193,7 @@ class Navigate(_NavSkill):
         P = places(world)
         to = self.params.to
         if to in P.rooms and to not in P.approaches:
+            self._room = P.room(to)
             return room_goal(to, P.room(to), grid, planner)
         if to == OPERATOR and to not in P.approaches:
             if P.start is None:
@@ -213,11 +224,20 @@ class GoToRoom(_NavSkill):
                                hint="run on the sim backend")
         from skills.navigation.world_data import places
 
-        return room_goal(self.params.room, places(world).room(self.params.room), grid, planner)
+        self._room = places(world).room(self.params.room)
+        return room_goal(self.params.room, self._room, grid, planner)
 
 
 OPERATOR = "operator"
 """The person who gave the command: "me" in a GPSR sentence, waiting at the instruction point."""
+
+
+def _nearest_free_point(message: str) -> tuple[float, float] | None:
+    """The point a goal_occupied error's hint names (robots.localisation.grid.OccupancyGrid.cell)."""
+    import re
+
+    m = re.search(r"nearest reachable free point is \((-?[0-9.]+), (-?[0-9.]+)\)", message)
+    return (float(m.group(1)), float(m.group(2))) if m else None
 
 
 def room_goal(name: str, box: tuple[float, float, float, float], grid, planner) -> tuple[float, float, float]:

@@ -94,3 +94,18 @@ def test_answer_says_the_quiz_answer() -> None:
     node = SkillNode(AnswerQuestion, {})
     assert tick(node, 5, backend=backend)[-1] == "succeeded"
     assert backend.robot.speech.said == ["Please ask me your question.", a]
+
+
+def test_count_people_around_counts_each_person_once_across_headings() -> None:
+    """The same person seen from two headings (one track id, or a few cm apart) is one person; a
+    gesture read from one side only still counts them once."""
+    from skills.hri.count import distinct
+    from skills.perception.models import Person
+
+    seen = [Person(position=[1.0, 1.0, 1.0], track_id=0, gesture="waving"),
+            Person(position=[1.3, 1.1, 1.0], track_id=0),             # walked on, same track
+            Person(position=[3.0, 1.0, 1.0], track_id=None),
+            Person(position=[3.2, 1.1, 1.0], track_id=None),          # the same place
+            Person(position=[5.0, 1.0, 1.0], track_id=2)]
+    groups = distinct(seen, 0.5)
+    assert [len(g) for g in groups] == [2, 2, 1]

@@ -75,3 +75,56 @@ def test_a_person_met_before_walks_on_to_the_next_place_named() -> None:
     tasks = tasks_of("meet Robin at the coat rack then locate them in the living room")
     assert who == "Robin" and tasks[at].kind == "navigate" and tasks[at].args["to"] == "living room"
     assert 3.5 <= pose[0] <= 10.0 and 4.5 <= pose[1] <= 9.0  # a spot in the living room
+
+
+@pytest.mark.parametrize(("sentence", "posture", "seat"), [
+    ("find a sitting person in the living room and answer a question", "sitting", "referee chair 1"),  # Jamie has the couch
+    ("find a sitting person in the bedroom and answer a question", "sitting", "referee chair 1"),  # no chair: one is brought
+    ("find a sitting person in the office and answer a question", "sitting", "office chair"),       # the room's free chair
+    ("look for a lying person in the kitchen and answer a quiz", "lying", "referee mat 1"),        # no bed: a mat on the floor
+])
+def test_a_sitting_or_lying_person_is_staged_so_and_on_something(sentence: str, posture: str, seat: str) -> None:
+    """Eval: "the sitting person" was staged standing and could never be found as sitting."""
+    from sim.worlds.loader import load_world
+
+    st = stage(WORLD, tasks_of(sentence), seed=5)
+    (person,) = st.people.values()
+    assert person["posture"] == posture
+    assert person["seat"] == seat
+    piece = next(f for f in st.data["furniture"] if f["name"] == seat)
+    assert piece["room"] == person["room"]
+    assert ((person["pose"][0] - piece["pose"][0]) ** 2 + (person["pose"][1] - piece["pose"][1]) ** 2) ** 0.5 < 0.2
+    for f in st.data["furniture"]:  # nobody on a place's approach pose (the robot must stand there)
+        if f.get("approach"):
+            assert ((person["pose"][0] - f["approach"][0]) ** 2 + (person["pose"][1] - f["approach"][1]) ** 2) ** 0.5 >= 0.75
+    import tempfile
+    from pathlib import Path
+
+    with tempfile.TemporaryDirectory() as tmp:
+        load_world(st.write(Path(tmp)))  # the staged world is valid (the piece fits, no approach pose blocked)
+
+
+def test_the_count_judge_counts_only_people_with_every_attribute_named() -> None:
+    from types import SimpleNamespace
+
+    from sim.referee import _true_count, _wears
+    from sim.worlds.schema import Clothing
+
+    assert _wears(Clothing(colour="white", type="shirt"), "white", "shirts")
+    assert not _wears(Clothing(colour="white", type="t-shirt"), "white", "shirts")
+    assert _wears(Clothing(colour="white", type="t-shirt"), "white", "t shirts")
+    assert not _wears(Clothing(colour="grey", type="shirt"), "white", None)
+    assert _wears(Clothing(colour="grey", type="shirt"), "gray", None)
+
+    spec = lambda **k: SimpleNamespace(spec=SimpleNamespace(**{"gesture": "none", "gender": "male", "posture": "standing",  # noqa: E731
+                                                               "clothing": Clothing(), **k}))
+    people = {"A": spec(posture="sitting"), "B": spec(), "C": spec(posture="sitting", clothing=Clothing(colour="white", type="shirt"))}
+    pos = {"A": (1.0, 5.0), "B": (1.5, 5.0), "C": (2.0, 5.0)}  # all in the apartment's kitchen
+    import yaml
+
+    truth = SimpleNamespace(d=yaml.safe_load(WORLD.read_text()), b=SimpleNamespace(world=SimpleNamespace(people=people)),
+                            person=lambda n: pos[n])
+    assert _true_count(truth, {"what": "persons", "where": "kitchen"}) == 3
+    assert _true_count(truth, {"what": "persons", "pose": "sitting", "where": "kitchen"}) == 2
+    assert _true_count(truth, {"what": "persons", "color": "white", "clothes": "shirts", "where": "kitchen"}) == 1
+    assert _true_count(truth, {"what": "persons", "where": "office"}) == 0

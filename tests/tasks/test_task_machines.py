@@ -92,3 +92,18 @@ def test_close_door_drives_into_the_room_and_tries_a_stuck_door_once_more() -> N
     assert run.outcome == "succeeded" and run.entered("close_door/into_room") and run.entered("close_door/close_again")
     run = run_mission(TASKS / "close_door.yaml", stubs={"close_door": "not_found@2"}, inputs={"door": "bedroom door"})
     assert run.outcome == "failed" and "say: I cannot close the bedroom door. Could someone please close it for me?" in run.logs()
+
+
+def test_pick_grasps_what_was_found_before_when_it_is_not_in_view_again() -> None:
+    """Eval seed 301 ("bring me the bowl"): the bowl found from the kitchen table's approach pose
+    was not seen again by pick's look from the same spot; the recovery hands the pose seen before to
+    the pick skill (which approaches and re-perceives it) before searching elsewhere."""
+    from skills.perception.models import ObjectPose
+
+    seen = ObjectPose(label="cola", position=[1.8, 6.3, 0.8], axes=[[1, 0, 0], [0, 1, 0], [0, 0, 1]], extent=[0.07, 0.07, 0.12])
+    run = run_mission(DATA / "pick_seen.yaml", stubs={"find_object": "not_found@1", "pick": "succeeded@2"}, inputs={"it": seen})
+    assert run.outcome == "succeeded"
+    assert run.entered("pick_seen/t1/pick/grasp_seen")
+    assert not run.entered("pick_seen/t1/pick/search_elsewhere")
+    nothing = run_mission(DATA / "pick_seen.yaml", stubs={"find_object": "not_found@1", "pick": "succeeded@2"})
+    assert nothing.outcome == "failed" and nothing.entered("pick_seen/t1/pick/search_elsewhere")
