@@ -329,7 +329,38 @@ class PeopleDetector:
         filled = 0
         if holes is not None and holes[0] > 1:
             mask, filled = self._dark_parts(f, labels, good, keep, seeds, grow, mask, holes, envelope, share)
+        if not lying:
+            mask = self._bridge(f, labels, good, keep, seeds, grow, mask)
         return PersonParts(centre, r, mask, np.zeros(3), {"h0": round(h0, 2), "mask_px": int(mask.sum()), "dark_px": filled})
+
+    @staticmethod
+    def _bridge(f: _Frame, labels: np.ndarray, good: np.ndarray, keep: set, seeds: set, grow, mask: np.ndarray,  # type: ignore[no-untyped-def]
+                gap: int = 4, reach: float = 0.15) -> np.ndarray:
+        """Parts inside the envelope that come within ``gap`` pixels and ``reach`` metres of the body
+        without touching it: a raised arm far away is a few pixels wide and its join to the
+        shoulder all edge pixels, so no chain of touching parts reaches it."""
+        from scipy.spatial import cKDTree
+
+        k = np.ones((2 * gap + 1, 2 * gap + 1), np.uint8)
+        ring = (cv2.dilate(mask.astype(np.uint8), k) > 0) & ~mask
+        cand = [int(p) for p in np.unique(labels[ring]) if p != 0 and good[p] and p not in keep and p not in seeds]
+        if not cand:
+            return mask
+        body = f.xyz[mask & f.valid]
+        if len(body) < 10:
+            return mask
+        tree = cKDTree(body[:: max(1, len(body) // 3000)])
+        took = []
+        for p in cand:
+            near = ring & (labels == p)
+            d, _ = tree.query(f.xyz[near], distance_upper_bound=reach)
+            if np.isfinite(d).any():
+                took.append(p)
+        if not took:
+            return mask
+        keep.update(took)
+        grow(took)
+        return mask | (np.isin(labels, list(keep)) & f.valid)
 
     @staticmethod
     def _dark_parts(f: _Frame, labels: np.ndarray, good: np.ndarray, keep: set, seeds: set, grow, mask: np.ndarray,  # type: ignore[no-untyped-def]
