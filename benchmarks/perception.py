@@ -241,6 +241,13 @@ def object_boxes(frame: Frame, min_pixels: int = 150, border: int = 2) -> list[t
     return out
 
 
+def _localisation_at(fr: Frame, p: np.ndarray) -> float:
+    """How far the believed camera pose moves a true point ``p``: a perfect camera-frame measurement
+    put into ``map`` through the localiser's estimate lands this far from the truth."""
+    q = fr.T_cam @ np.linalg.inv(fr.T_cam_true) @ np.append(p, 1.0)
+    return float(np.linalg.norm(q[:3] - p))
+
+
 def _pct(values: list[float], q: float) -> float:
     return float(np.percentile(values, q)) if values else math.nan
 
@@ -249,6 +256,7 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
     """Object position and yaw errors of the per-object pipeline, against the oracle."""
     lib: dict[str, ObjectClass] = load_library(ROOT / "sim" / "worlds" / "apartment.yaml")
     pos_map, pos_cam, yaws, pos_pca = [], [], [], []
+    loc_at: list[float] = []  # where the believed camera puts the true point: the map error a perfect perception would make
     views_of: dict[tuple[int, str], list] = {}  # (seed, location) -> (view, object, pose, truth) of each view
     per_obj: list[dict] = []
     n_obj = n_fail = 0
@@ -275,6 +283,7 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
             cam_true = np.linalg.inv(fr.T_cam_true) @ np.append(truth, 1.0)
             e_cam = float(np.linalg.norm(cam_est[:3] - cam_true[:3]))
             pos_map.append(e_map)
+            loc_at.append(_localisation_at(fr, truth))
             pos_cam.append(e_cam)
             pos_pca.append(float(np.linalg.norm(np.array(pp.position) - truth)))
             row = {"seed": fr.seed, "location": fr.location, "view": fr.view, "object": name, "pixels": npx,
@@ -308,6 +317,8 @@ def geometry(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
         {"metric": "frames", "value": len(frames), "target": 200, "ok": len(frames) >= 200},
         {"metric": "objects judged", "value": n_obj, "failed": n_fail},
         {"metric": "localisation error median (cm)", "value": round(100 * statistics.median(loc), 2) if loc else None},
+        {"metric": "  its share at the objects: the believed camera's error moved to each object (cm), the map-frame floor of a perfect perception",
+         "value": round(100 * statistics.median(loc_at), 2) if loc_at else None, "p90": round(100 * _pct(loc_at, 90), 2) if loc_at else None},
         {"metric": f"object position error median, map (cm), {args.refine}", "value": round(100 * statistics.median(pos_map), 2) if pos_map else None,
          "p90": round(100 * _pct(pos_map, 90), 2), "target": TARGETS["position_median_cm"],
          "ok": bool(pos_map) and 100 * statistics.median(pos_map) <= TARGETS["position_median_cm"]},
@@ -331,6 +342,7 @@ def handles(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
     from skills.perception.furniture import find_handles
 
     e_map, e_cam, ms = [], [], []
+    loc_at: list[float] = []
     seen = found = 0
     kinds: dict[str, int] = {}
     by_kind: dict[str, list[float]] = {}
@@ -366,6 +378,7 @@ def handles(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
                 found += 1
                 e_cam.append(best[0])
                 e_map.append(best[1])
+                loc_at.append(_localisation_at(fr, p))
                 kinds[f"{what} as {best[2]}"] = kinds.get(f"{what} as {best[2]}", 0) + 1
                 by_kind.setdefault(what, []).append(best[0])
             else:
@@ -379,6 +392,8 @@ def handles(frames: list[Frame], args: argparse.Namespace) -> list[dict]:
         {"metric": "handle position error median, camera frame (cm)", "value": med(e_cam), "p90": round(100 * _pct(e_cam, 90), 2) if e_cam else None,
          "target": TARGETS["handle_median_cm"], "ok": bool(e_cam) and 100 * statistics.median(e_cam) <= TARGETS["handle_median_cm"]},
         {"metric": "handle search per frame (ms)", "value": round(statistics.median(ms), 1) if ms else None},
+        {"metric": "  the localiser's share at the handles (cm): the map-frame floor of a perfect perception",
+         "value": med(loc_at), "p90": round(100 * _pct(loc_at, 90), 2) if loc_at else None},
     ] + [{"metric": f"  {k}: found / camera-frame error median (cm)",
           "value": f"{sum(np.isfinite(v))}/{len(v)} / {round(100 * statistics.median([x for x in v if np.isfinite(x)]), 2) if any(np.isfinite(v)) else None}"}
          for k, v in sorted(by_kind.items())]
