@@ -186,18 +186,25 @@ def drawer_episode(kind: str, robot: str, seed: int) -> dict:
 
 
 def fridge_episode(kind: str, robot: str, seed: int) -> dict:
-    """The lab's refrigerator from a seeded start (0.5-1.1 m before it, +-0.4 m sideways, +-30 deg):
+    """A refrigerator from a seeded start (0.5-1.1 m before it, +-0.4 m sideways, +-30 deg):
+    even seeds the lab's (room on both sides), odd seeds the apartment kitchen's (its hinge 0.18 m
+    from the wall: the robot cannot turn about the hinge past ~50 deg and sweeps the door open);
     open_fridge; success: its door open more than 60 degrees (truth) and the skill said so."""
     from sim.backend import SimBackend
 
     rng = np.random.default_rng([seed, 13])
-    start = (float(rng.uniform(5.0, 5.6)), float(rng.uniform(2.6, 3.3)), float(rng.uniform(-30, 30)))
-    b = SimBackend(robot, world="lab", seed=seed, echo=None, people=False, start=start)
+    if seed % 2 == 0:
+        world = "lab"
+        start = (float(rng.uniform(5.0, 5.6)), float(rng.uniform(2.6, 3.3)), float(rng.uniform(-30, 30)))
+    else:  # the kitchen's approach pose is (0.6, 7.55, 90): the wall at x = 0.05
+        world = "apartment"
+        start = (float(rng.uniform(0.4, 1.0)), float(rng.uniform(7.05, 7.65)), 90.0 + float(rng.uniform(-30, 30)))
+    b = SimBackend(robot, world=world, seed=seed, echo=None, people=False, start=start)
     try:
         out, t, logs, _ = run_skill(b, "open_fridge", {}, {})
         deg = math.degrees(b.oracle.fridge_angle("refrigerator"))
         ok = deg > 60.0 and out == "succeeded"  # open by truth, and the skill knew it
-        return _judged(out, t, logs, ok, door_deg=round(deg, 1))
+        return _judged(out, t, logs, ok, world=world, door_deg=round(deg, 1))
     finally:
         b.close()
 

@@ -430,6 +430,17 @@ FRIDGE_BACK_OFF = {"hsr_hand": 0.028, "parallel": 0.016}
 """As ``BACK_OFF``, for a refrigerator's thicker upright bar: the HSR's tips close in its back half."""
 
 
+def in_estimate(body: Body, p: np.ndarray) -> np.ndarray:
+    """A point of the motion's (frozen, odometry-carried) frame in the localiser's ``map``, which
+    the head aims in: after a refrigerator's sweep the localiser had jumped 2.3 m (the leaf swung
+    through the lidar's view), the head looked at the wrong place and the leaf went unseen."""
+    if body.frozen is None:
+        return p
+    m = body.robot.base.pose.compose(_inverse_pose(body.base_pose())).matrix()
+    q = m @ np.array([float(p[0]), float(p[1]), 0.0, 1.0])
+    return np.array([q[0], q[1], float(p[2])])
+
+
 async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float | None) -> float | None:  # type: ignore[no-untyped-def]
     """The door's opening angle seen in depth (``fridge.leaf_angle``), looking where the leaf is
     expected (``expected`` rad of signed turn about the hinge; None: straight ahead of the robot,
@@ -443,7 +454,7 @@ async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float
     else:
         first = np.array([b.x + 0.8 * math.cos(b.yaw), b.y + 0.8 * math.sin(b.yaw), 0.9])
     for target in (first, np.array([hinge[0], hinge[1], 0.9])):
-        await aim(sk, target, body)
+        await aim(sk, in_estimate(body, target), body)
         await sk.sleep(0.2)
         ang = leaf_angle(body.local_image(sk.ctx.robot.camera.capture()), frame)
         if ang is not None:
@@ -506,7 +517,18 @@ class OpenFridge(ManipulationSkill):
             b0 = body.base_pose()
             sign = frame.opening_sign()
             arc = math.radians(self.params.arc_deg)
-            n = max(2, int(self.params.arc_deg / 2))
+            # base pose choice: the whole robot turns about the hinge only as far as its
+            # footprint stays clear of what the lidar sees (the apartment's kitchen: the wall
+            # 0.2 m beyond the hinge stops the base at ~45 deg); the rest is swept (below)
+            obstacles = local_obstacles(body)
+            free = free_arc(body, hinge, b0, sign, arc, obstacles)
+            sweep = free < arc - math.radians(4.0)
+            if sweep:
+                arc = max(free - math.radians(3.0), math.radians(SWEEP_FROM_DEG))
+                self.ctx.log(f"open_fridge: the base can turn {math.degrees(free):.0f} deg about the hinge; "
+                             f"holding the handle to {math.degrees(arc):.0f}, then sweeping the door open")
+            deg = math.degrees(arc)
+            n = max(2, int(deg / 2))
             poses = [about_hinge(hinge, b0, sign * arc * k / n) for k in range(n + 1)]
             # the seal's pull is felt at the start; a door that does not follow pulls the arm apart
             body.zero_ft()
@@ -516,18 +538,137 @@ class OpenFridge(ManipulationSkill):
             await body.open_hand()
             await leave(self, body, 0.2)
             ang = await look_at_leaf(self, body, frame, hinge, None)
-            self.write("fridge.angle", float(ang) if ang is not None else 0.0)
             self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
+            if sweep and ang is not None and ang > math.radians(20):
+                # 4.4.3: "additional arm sweep motions to fully open the refrigerator door"
+                r2 = await sweep_open(self, body, frame, hinge, ang, math.radians(self.params.arc_deg))
+                if r2 is not None:
+                    return r2
+                ang = await look_at_leaf(self, body, frame, hinge, sign * math.radians(self.params.arc_deg))
+                if ang is None:  # close beside the swept leaf the camera may see too little of it
+                    await creep(body, (-1.0, 0.0), 0.1, 0.3, timeout=6.0)
+                    ang = await look_at_leaf(self, body, frame, hinge, sign * math.radians(self.params.arc_deg))
+                self.ctx.log(f"open_fridge: after the sweep the door is "
+                             f"{math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
+                arc = math.radians(self.params.arc_deg)
+                deg = self.params.arc_deg
+            self.write("fridge.angle", float(ang) if ang is not None else 0.0)
             if (ang is None or ang < math.radians(20)) and not still and attempt + 1 < self.params.attempts:
                 self.ctx.log(f"open_fridge: attempt {attempt + 1}: the handle slipped out at the start; again")
                 continue
             if ang is None or ang < math.radians(20):
                 return self.fail("door_stuck", f"the {frame.name}'s door did not follow the hand ({r})")
             if ang < arc - math.radians(20):
-                return self.fail("grasp_failed", f"the handle left the hand at {math.degrees(ang):.0f} of {self.params.arc_deg:.0f} deg "
+                return self.fail("grasp_failed", f"the handle left the hand at {math.degrees(ang):.0f} of {deg:.0f} deg "
                                                  f"({'let go' if not still else r})")
             return SUCCEEDED
         return self.fail(FAILED, "no attempt left")
+
+
+SWEEP_FROM_DEG = 30.0
+"""The least the handle is held open to (deg) before the sweep: the hand must get in behind the
+leaf's free edge."""
+
+
+def local_obstacles(body: Body) -> np.ndarray | None:
+    """The lidar's hits now (xy) in the frame the motion is driven in (the frozen one, if any)."""
+    from skills.manipulation.approach import scan_obstacles
+
+    P = scan_obstacles(body.robot)
+    if P is None or body.frozen is None:
+        return P
+    m = body.base_pose().compose(_inverse_pose(body.robot.base.pose)).matrix()
+    return (np.column_stack([P, np.zeros(len(P)), np.ones(len(P))]) @ m.T)[:, :2]
+
+
+def free_arc(body: Body, hinge: np.ndarray, b0: Pose2D, sign: float, arc: float, obstacles: np.ndarray | None,
+             step: float = math.radians(2.0)) -> float:
+    """How far (rad, at most ``arc``) the base can turn rigidly about ``hinge`` from ``b0`` with
+    its footprint clear of ``obstacles`` (the lidar's hits; the door's own leaf, which moves with
+    the hand, ignored within 0.1 m of the start's front)."""
+    from skills.manipulation.approach import FOOTPRINT_MARGIN, footprint_clear
+    from skills.manipulation.fridge import about_hinge
+
+    if obstacles is None or len(obstacles) == 0:
+        return arc
+    radius = float(body.desc.footprint_radius) + FOOTPRINT_MARGIN + 0.02
+    a = 0.0
+    while a + step <= arc + 1e-9:
+        p = about_hinge(hinge, b0, sign * (a + step))
+        if not footprint_clear(np.array([p.x, p.y]), obstacles, radius):
+            return a
+        a += step
+    return arc
+
+
+async def sweep_open(sk, body: Body, frame, hinge: np.ndarray, ang: float, target: float) -> str | None:  # type: ignore[no-untyped-def]
+    """The paper's sweep (4.4.3): with the door let go of at ``ang``, get round its free edge to
+    its inner side, put the closed hand on the inner face near the free edge (felt by the wrist),
+    and turn the whole robot about the hinge to ``target`` with the hand pushing the leaf. The
+    robot's heading at the start is the one nearest square to the leaf whose footprint, and
+    whose turn about the hinge, the lidar sees free. None when it pushed, else the outcome."""
+    from skills.manipulation.approach import FOOTPRINT_MARGIN, footprint_clear
+    from skills.manipulation.fridge import about_hinge
+
+    sign = frame.opening_sign()
+
+    def rot(v: np.ndarray, a: float) -> np.ndarray:
+        c, s_ = math.cos(a), math.sin(a)
+        return np.array([c * v[0] - s_ * v[1], s_ * v[0] + c * v[1]])
+
+    u = rot(frame.along, sign * ang)  # the leaf's direction from the hinge
+    n_in = rot(-frame.normal, sign * ang)  # its inner face's normal (the cabinet side when shut)
+    off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+    x_t, z_t = 0.35, 1.0
+    r_p = max(0.3, float(frame.width) - 0.08)
+    p = hinge + r_p * u + 0.03 * n_in  # where the tip meets the inner face
+    obstacles = local_obstacles(body)
+    radius = float(body.desc.footprint_radius) + FOOTPRINT_MARGIN + 0.02
+    best = None
+    psi0 = math.atan2(-n_in[1], -n_in[0])
+    for k in (0, 1, 2, 3, 4, 5, 6):
+        for sgn in ((1.0,) if k == 0 else (-sign, sign)):  # first turned toward the room side
+            psi = psi0 + sgn * math.radians(12.0 * k)
+            f = np.array([math.cos(psi), math.sin(psi)])
+            left = np.array([-f[1], f[0]])
+            touch = p - x_t * f - off * left
+            start = touch - 0.15 * f
+            tp = Pose2D(float(touch[0]), float(touch[1]), psi)
+            route = [start, touch] + [np.array([q.x, q.y]) for q in
+                                      (about_hinge(hinge, tp, sign * (target - ang) * j / 6) for j in range(1, 7))]
+            if all(footprint_clear(c, obstacles, radius) for c in route):
+                best = (Pose2D(float(start[0]), float(start[1]), psi), psi)
+                break
+        if best is not None:
+            break
+    if best is None:
+        return sk.fail("not_reachable", f"no free pose to sweep the door from (open {math.degrees(ang):.0f} deg)")
+    start, psi = best
+    # round the free edge: out beyond it on the leaf's outer side, across, then to the start
+    edge = hinge + (float(frame.width) + float(body.desc.footprint_radius) + 0.25) * u
+    b = body.base_pose()
+    via = [Pose2D(float(w[0]), float(w[1]), yaw) for w, yaw in
+           ((edge - 0.35 * n_in, b.yaw), (edge + 0.35 * n_in, psi))]
+    for w in via + [start]:
+        if await body.base_to(w, timeout=30.0) != "done":
+            return sk.fail("not_reachable", "the base could not get round the open door to sweep it")
+    await body.close_hand()
+    if await body.to_pose(body.palm_for_tip(R_HORIZONTAL, [x_t, off, z_t])) not in ("done", "stalled"):
+        await stow(sk, body)
+        return sk.fail("not_reachable", "the hand cannot reach out at 1 m")
+    await sk.sleep(0.3)
+    body.zero_ft()
+    r, _ = await creep(body, (1.0, 0.0), 0.03, 0.3, guard=lambda: force_n(body) > 1.5)
+    sk.ctx.log(f"{sk.name}: {'the hand is on the inner face' if r == 'guard' else 'no inner face felt; sweeping from here'}")
+    b_touch = body.base_pose()
+    n = max(2, int(math.degrees(target - ang) / 2))
+    poses = [about_hinge(hinge, b_touch, sign * (target - ang) * k / n) for k in range(n + 1)]
+    body.zero_ft()
+    r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
+    sk.ctx.log(f"{sk.name}: the sweep about the hinge ended ({r})")
+    await arm_back(body, 0.06)
+    await leave(sk, body, 0.25)
+    return None
 
 
 async def push_leaf_shut(sk, body: Body, frame, axis: np.ndarray, ang: float, via: list[Pose2D] | None = None) -> str:  # type: ignore[no-untyped-def]
