@@ -72,3 +72,30 @@ def test_detect_people_skill_writes_typed_people(frames) -> None:  # type: ignor
     assert isinstance(board["perception.person"], Person)
     target = next(p for p in fr.truth if p.name == fr.target)
     assert min(math.dist(p.position[:2], target.pose[:2]) for p in people) < 0.4
+
+
+@pytest.fixture(scope="module")
+def bed_frames():  # type: ignore[no-untyped-def]
+    from sim.people_scenes import people_frames
+
+    # seeds whose person on the bed was lost before the cut above the measured mattress: a blue
+    # jacket whose side reached below a fixed 10.5 cm under the head, a head shaded into the sheet
+    return [fr for fr in people_frames("apartment", [403, 426])
+            if next(p for p in fr.truth if p.name == fr.target).posture == "lying"]
+
+
+def test_people_lying_on_the_bed_are_found_whole_with_their_clothes(bed_frames) -> None:  # type: ignore[no-untyped-def]
+    from skills.perception.people import PeopleDetector
+
+    assert len(bed_frames) == 2
+    det = PeopleDetector()
+    for fr in bed_frames:
+        truth = next(p for p in fr.truth if p.name == fr.target)
+        found = det.detect(fr.image)
+        got = _nearest(found, truth)
+        assert got is not None, [p.position for p in found]
+        assert got.pose == "lying" and got.gesture == "none"
+        assert math.dist(got.position[:2], truth.pose[:2]) < 0.2  # the pelvis, from the whole body's length
+        parts = det.last_parts[found.index(got)]
+        assert parts.features["mask_px"] > 5000  # the body, not only the head
+        assert got.clothing == truth.clothing.type.replace("-", " ")
