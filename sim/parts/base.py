@@ -182,6 +182,14 @@ class SimBase:
             c, s = math.cos(p.yaw), math.sin(p.yaw)
             vx, vy, wz = self.twist
             desired[:] = (c * vx - s * vy, s * vx + c * vy, wz)
+        # ``desired`` is in the frame the robot believes it has; the wheels push the body along its
+        # true heading: a twist means the same motion in the body frame whatever the localiser
+        # thinks (it moved along the believed heading: on a wrong estimate 'forward' drove the base
+        # sideways or backwards, e.g. exploring the apartment's bedroom with the shipped map)
+        err = normalize_angle(self.true_pose().yaw - p.yaw)
+        if abs(err) > 1e-9:
+            ce, se = math.cos(err), math.sin(err)
+            desired[:2] = (ce * desired[0] - se * desired[1], se * desired[0] + ce * desired[1])
         # acceleration limits relative to the last command
         dv = desired[:2] - self.cmd[:2]
         n = float(np.linalg.norm(dv))
