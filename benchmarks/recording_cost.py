@@ -91,18 +91,21 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
 
         rec = attach(runner, Recorder(mcap, image_hz=image_hz, image_scale=image_scale), backend)
     result = runner.run()
+    ran = time.perf_counter()
     if rec is not None:
-        rec.close()
+        rec.close()  # waits for the worker's last frames
+    closed = time.perf_counter()
     p = backend.oracle.robot_pose()
     backend.close()
     wall, cpu = time.perf_counter() - t0 + (fork_s if mcap is not None else 0.0), time.process_time() - c0
     counts = dict(rec.counts) if rec is not None else {}
     workers = [getattr(c, "worker", None) for c in (rec.collectors if rec is not None else [])]
     workers = [w for w in workers if w is not None]
-    return {"wall": wall, "build": built - t0, "cpu": cpu, "worker_cpu": sum(w.cpu or 0.0 for w in workers),
+    return {"wall": wall, "build": built - t0, "run": ran - built, "close": closed - ran, "cpu": cpu, "worker_cpu": sum(w.cpu or 0.0 for w in workers),
             "worker_start": sum(w.startup_cpu or 0.0 for w in workers),
             "phases": {k: sum(w.phases.get(k, 0) for w in workers) for k in ("pose", "render", "noise", "encode", "scan",
-                                                                              "images", "scans")},
+                                                                              "images", "scans", "start_renderer",
+                                                                              "start_world")},
             "started": ",".join(str(w.started) for w in workers) or "-",
             "errors": [w.error for w in workers if w.error], "sim": result.time, "ok": result.succeeded,
             "pose": (p.x, p.y, p.yaw), "counts": counts}
@@ -131,7 +134,9 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
             same += unchanged
             pairs.append((plain, rec))
             print(f"{name} seed {seed} #{r + 1} ({'plain first' if order[0] is None else 'recorded first'}): "
-                  f"wall {plain['wall']:.2f} -> {rec['wall']:.2f} s ({100 * (rec['wall'] / plain['wall'] - 1):+.1f} %); "
+                  f"wall {plain['wall']:.2f} -> {rec['wall']:.2f} s ({100 * (rec['wall'] / plain['wall'] - 1):+.1f} %; "
+                  f"build {plain['build']:.2f} -> {rec['build']:.2f}, ticks {plain['run']:.2f} -> {rec['run']:.2f}, "
+                  f"waiting for the last frames {rec['close']:.2f}); "
                   f"CPU main {plain['cpu']:.2f} -> {rec['cpu']:.2f} s, render worker {rec['worker_cpu']:.2f} s "
                   f"({rec['worker_start']:.2f} s of it its start, {rec['started']}); {rec['sim']:.2f} s simulated, "
                   f"{rec['counts'].get('/camera/color', 0)} images, {path.stat().st_size / 1e6:.1f} MB; "
@@ -142,7 +147,8 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
                 print(f"   render worker per image: pose {1e3 * ph['pose'] / ph['images']:.1f} ms (all captures), "
                       f"render {1e3 * ph['render'] / ph['images']:.1f}, noise {1e3 * ph['noise'] / ph['images']:.1f}, "
                       f"encode {1e3 * ph['encode'] / ph['images']:.1f}; per scan {1e3 * ph['scan'] / max(1, ph['scans']):.1f} ms "
-                      f"({ph['scans']} scans cast)", flush=True)
+                      f"({ph['scans']} scans cast); its start: renderer {ph['start_renderer']:.2f} s CPU (before the "
+                      f"setup came), world {ph['start_world']:.2f} s", flush=True)
     plain_wall = sum(p["wall"] for p, _ in pairs)
     rec_wall = sum(r["wall"] for _, r in pairs)
     plain_cpu = sum(p["cpu"] for p, _ in pairs)

@@ -122,6 +122,10 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
     # the command says to open (a door to close stands open)
     from robots.localisation.maps import world_map_path
 
+    if job.get("record"):  # --record-failures: fork the render workers' zygote before any GL context
+        from sim.recording import prepare
+
+        prepare()
     # the robot's map is the unstaged world's (what the team mapped at set-up; staging moves things only)
     backend = SimBackend(robot=job["robot"], world=staged, seed=job["seed"], echo=None, open_doors=doors,
                          map=world_map_path(st.source))

@@ -17,9 +17,12 @@ from typing import Any
 from robots.recording import TF_HZ
 
 
-def prepare() -> None:
+def prepare(backend: str | None = None) -> None:
     """A recording is coming (``engine.recording.prepare``, before the backend is built): fork the
-    render workers' zygote while this process has no GL context (:func:`sim.render_worker.prefork`)."""
+    render workers' zygote while this process has no GL context (:func:`sim.render_worker.prefork`).
+    Nothing for a backend other than the sim (``dry``: no camera to render)."""
+    if backend not in (None, "sim"):
+        return
     from sim.render_worker import prefork
 
     prefork()

@@ -151,6 +151,7 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
     from sim.sensors import ray_ranges, render
     from sim.world import quiet_stdout
 
+    before = time.process_time()  # a forked worker: loading its renderer (while the backend was built)
     if warm is not None and (warm[2] == "egl") == bool(setup["egl"]):
         pc, renderer, name = warm
         build_into(pc, setup["world"], setup["people"], setup["urdf"])
@@ -165,7 +166,7 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
     depth_noise, rgb_noise, lidar = setup["depth_noise"], setup["rgb_noise"], setup["lidar"]
     rng = np.random.default_rng(0)
     cost = dict.fromkeys(("pose", "render", "noise", "encode", "scan"), 0.0)
-    cost.update(images=0, scans=0)
+    cost.update(images=0, scans=0, start_renderer=before, start_world=time.process_time() - before)
     clock = time.process_time
 
     def spent(phase: str, since: float) -> float:

@@ -109,7 +109,7 @@ def prepare_recording(args: argparse.Namespace) -> None:
     if getattr(args, "mcap", None) or getattr(args, "live", False):
         from engine.recording import prepare
 
-        prepare()
+        prepare(backend=getattr(args, "backend", None))
 
 
 def start_recording(args: argparse.Namespace, runner: Any, backend: Any) -> Any:

@@ -223,11 +223,12 @@ def queue_state(queue: Any) -> dict[str, Any]:
             "done": [{**task(r.task), "outcome": r.outcome, "note": r.note} for r in snap.records]}
 
 
-def prepare() -> None:
-    """Announce a recording before the backend is built: each ``homebot.recorders`` plug-in whose
-    module has a ``prepare()`` gets to run it (the sim's forks its render workers' zygote while the
-    process has no GL context yet, so a worker starts without a fresh interpreter's imports). A
-    plug-in that fails here only loses that head start."""
+def prepare(backend: str | None = None) -> None:
+    """Announce a recording before the backend (named ``backend``, if known) is built: each
+    ``homebot.recorders`` plug-in whose module has a ``prepare(backend=...)`` gets to run it (the
+    sim's forks its render workers' zygote while the process has no GL context yet, so a worker
+    starts without a fresh interpreter's imports). A plug-in that fails here only loses that head
+    start."""
     import importlib
     from importlib.metadata import entry_points
 
@@ -240,7 +241,7 @@ def prepare() -> None:
         try:
             fn = getattr(importlib.import_module(module), "prepare", None)
             if fn is not None:
-                fn()
+                fn(backend=backend)
         except Exception:  # noqa: BLE001, S112 - an optional speed-up, never a reason to fail a run
             continue
 

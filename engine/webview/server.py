@@ -80,7 +80,7 @@ class WebSession(Session):
         with contextlib.suppress(Exception):  # the camera panel's worker starts without imports
             from engine.recording import prepare
 
-            prepare()
+            prepare(backend=self.backend_name)
 
         def body() -> None:
             try:
