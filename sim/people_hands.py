@@ -174,8 +174,9 @@ class PersonHand:
             self._step_give(t)
 
     def hook(self, info: Any) -> None:
-        """A runner hook: one step per tick at the runner's time."""
-        self.step(float(info.t))
+        """A runner hook: one step per tick, at the simulator's time (a runner's clock starts
+        at zero with each run; the person's does not)."""
+        self.step(float(self.b.time))
 
     def _in_robot_hand(self) -> str | None:
         tips = self._tips()
