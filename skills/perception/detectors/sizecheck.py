@@ -173,22 +173,28 @@ def likelihood(m: Measurement, size: tuple[float, float, float]) -> float:
     than exceed it."""
     length, width, height = size
     like = _side(m.height - height, 0.005 + 0.06 * height, 0.006 + 0.15 * height)
+    if m.height <= LOW:  # the whole of a low thing is in view: no class is smaller than what is seen of it
+        diagonal = math.hypot(length, width)
+        like *= _side(m.length - 1.1 * diagonal, 0.005 + 0.05 * diagonal, math.inf)
     if height <= LOW and m.height <= LOW:
         like *= _side(m.length - LENGTH_BIAS * length, 0.002 + 0.005 * length, 0.01 + 0.3 * length)
         # a long thin thing seen whole (its full length) is as wide as it is; seen in part, it may be narrower
         whole = length >= 3 * width and m.length >= 0.9 * LENGTH_BIAS * length
-        like *= _side(m.width - WIDTH_BIAS * width, 0.0015 + 0.03 * width, (0.001 + 0.03 * width) if whole else (0.004 + 0.1 * width))
+        like *= _side(m.width - WIDTH_BIAS * width, 0.001 + 0.02 * width, (0.001 + 0.03 * width) if whole else (0.004 + 0.1 * width))
     return max(like, 1e-9)
 
 
 def _side(d: float, above: float, below: float) -> float:
-    return math.exp(-0.5 * (d / (above if d > 0 else below)) ** 2)
+    """A Gaussian with one width above zero and another below (``inf``: no penalty on that side)."""
+    sigma = above if d > 0 else below
+    return 1.0 if math.isinf(sigma) else math.exp(-0.5 * (d / sigma) ** 2)
 
 
 PRIOR = 0.01
-"""Share of the place's score every class gets before the measurement is weighed in: a class the
-network barely scored (a knife whose end the sink's rim hides) can still win where the depth rules
-everything else out."""
+"""Share of the best score of its size siblings a class gets before the measurement is weighed in:
+a class the network barely scored (a knife whose end the sink's rim hides, taken for a fork) can
+still win where the depth rules its siblings out; a class without siblings only wins where the
+network saw it."""
 
 
 def reweigh(heat: np.ndarray, likes: np.ndarray, groups: list[np.ndarray] = ()) -> np.ndarray | None:
@@ -204,7 +210,10 @@ def reweigh(heat: np.ndarray, likes: np.ndarray, groups: list[np.ndarray] = ()) 
     best = float(heat.max())
     if best <= 0 or float(likes.max()) < 1e-3:
         return None
-    post = (heat + PRIOR * best) * likes
+    prior = heat.astype(float).copy()
+    for g in groups:
+        prior[g] += PRIOR * float(heat[g].max())
+    post = prior * likes
     winner = int(np.argmax(post))
     for g in groups:
         if winner in g:
