@@ -5,8 +5,9 @@
 pose the robot estimates (ICP-based SLAM on wheel odometry and the IMU, sensor noise on), and
 writes a ROS ``map_server`` map plus ``FILE.doors.yaml``: the world's doors (the hinged ones are
 opened for the build, so the rooms behind them are mapped; doorways to outside close the map at
-the house's edge). ``homebot map info FILE.yaml`` validates a map file and prints its size and
-free area.
+the house's edge). ``homebot map survey FILE.yaml`` drives a route on an existing map and writes
+its localisation layer ``FILE.loc.yaml`` (:mod:`skills.navigation.survey`). ``homebot map info
+FILE.yaml`` validates a map file and prints its size and free area.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ SUMMARY = "build an occupancy map by exploring a simulated world with the lidar;
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.formatter_class = argparse.RawDescriptionHelpFormatter
     parser.epilog = ("examples:\n  homebot map build --world apartment --out maps/apartment.yaml\n"
+                     "  homebot map survey skills/navigation/maps/apartment.yaml --world apartment\n"
                      "  homebot map info skills/navigation/maps/apartment.yaml")
     sub = parser.add_subparsers(dest="map_command", metavar="ACTION", required=True)
     b = sub.add_parser("build", help="explore a world with the robot's lidar and save the map",
@@ -51,6 +53,24 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     b.add_argument("--no-scan-matching", action="store_true",
                    help="map on dead reckoning alone (odometry + IMU, no ICP): to see what scan matching adds")
     b.add_argument("--quiet", action="store_true", help="no progress lines while exploring")
+    v = sub.add_parser("survey", help="drive a route on a map and write its localisation layer (MAP.loc.yaml)",
+                       formatter_class=argparse.RawDescriptionHelpFormatter,
+                       description="Drive the robot along named locations (the navigate skill, localising in MAP)\n"
+                                   "while the ICP SLAM of `map build` maps every other tick from the world's\n"
+                                   "robot_start, and write MAP.loc.yaml + .png: the surfaces where the laser\n"
+                                   "measured them on a 1 cm grid, which the localiser then uses instead of MAP's\n"
+                                   "5 cm cells (planning stays on MAP). Hinged doors are opened first.",
+                       epilog="examples:\n"
+                              "  homebot map survey skills/navigation/maps/apartment.yaml --world apartment\n"
+                              "  homebot map survey maps/a.yaml --world apartment --route 'desk,bed,sink' --out /tmp/a.loc.yaml")
+    v.add_argument("map", help="map .yaml to survey (the robot plans and localises on it)")
+    v.add_argument("--world", default=None, help="world name or file (default: the default world)")
+    v.add_argument("--robot", default="hsr", help="robot to drive (default hsr)")
+    v.add_argument("--seed", type=int, default=0, help="seed of the backend's noise (default 0)")
+    v.add_argument("--route", default=None, help="comma-separated location names (default: the apartment's survey)")
+    v.add_argument("--out", default=None, help="output .yaml (default: MAP.loc.yaml beside the map)")
+    v.add_argument("--backend", default="sim", help="backend to drive (default sim)")
+    v.add_argument("--quiet", action="store_true", help="no progress lines")
     i = sub.add_parser("info", help="validate a map file and print its size")
     i.add_argument("map", help="map .yaml")
 
@@ -143,5 +163,47 @@ def info(args: argparse.Namespace) -> int:
     return 0
 
 
+def survey_cmd(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from engine.errors import HomebotError
+    from engine.registry import backend_factory
+    from robots.localisation.maps import localisation_map_path, save_map
+    from skills.navigation.doors import doors_from_world
+    from skills.navigation.limits import BaseLimits
+    from skills.navigation.mapio import load_map
+    from skills.navigation.survey import DEFAULT_ROUTE, survey
+    from skills.navigation.world_data import places
+
+    t0 = time.perf_counter()
+    grid = load_map(args.map)
+    route = [r.strip() for r in args.route.split(",") if r.strip()] if args.route else list(DEFAULT_ROUTE)
+    backend = backend_factory(args.backend)(robot=args.robot, world=args.world, seed=args.seed, map=args.map)
+    try:
+        wpath = getattr(backend, "world_path", None)
+        if wpath is None:
+            raise HomebotError("this backend names no world file (its robot_start fixes the map frame)",
+                               hint="use --backend sim")
+        P = places(wpath)
+        unknown = [r for r in route if r not in P.approaches]
+        if unknown:
+            raise HomebotError(f"unknown location(s) in --route: {', '.join(unknown)}",
+                               hint=f"locations with an approach pose: {', '.join(sorted(P.approaches))}")
+        if hasattr(backend, "open_doors"):
+            backend.open_doors([d.name for d in doors_from_world(wpath) if d.kind == "door"])
+        log = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr))
+        layer, _, stats = survey(backend, grid, route, P.start, BaseLimits.for_robot(args.robot).radius, log=log)
+    finally:
+        backend.close()
+    out = Path(args.out) if args.out else localisation_map_path(args.map)
+    save_map(layer, out, image=out.with_suffix(".png").name)
+    ok = sum(o == "succeeded" for _, o in stats["legs"])
+    print(f"wrote {out} ({layer.shape[1]}x{layer.shape[0]} cells at {layer.resolution:g} m): {ok}/{len(route)} legs "
+          f"driven, {stats['matched']}/{stats['scans']} scans matched by ICP, {time.perf_counter() - t0:.0f} s")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if args.map_command == "survey":
+        return survey_cmd(args)
     return build(args) if args.map_command == "build" else info(args)

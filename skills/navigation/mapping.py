@@ -197,7 +197,7 @@ def map_agreement(built: OccupancyGrid, truth: np.ndarray, tolerance: float = 0.
     return {"precision": precision, "recall": recall, "free": free_ok, "f1": f1}
 
 
-def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float = 0.01) -> OccupancyGrid:
+def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float = 0.01, pool: int = 1) -> OccupancyGrid:
     """The localisation map: the surfaces where the laser measured them, at ``resolution``.
 
     A likelihood field built on a 5 cm grid puts every surface at the centre of the cell it
@@ -210,6 +210,12 @@ def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float =
     ``grid``'s free cells (subdivided), the rest unknown. Cells marked occupied without any
     measured hit (furniture completed from its legs, a doorway closed at the house's edge) are
     left out: the laser never saw a surface there.
+
+    Each cell's point is the mean of the hits in the occupied cells within ``pool`` cells of it
+    (a 3 x 3 block by default), not in the cell alone: a surface on a cell boundary splits its
+    noisy hits between the two cells, and each cell's own mean sits half the noise's spread
+    (about 1 cm for the UST-20LX) off the surface, on its side; the block straddles the
+    boundary and its mean does not.
     """
     import cv2
 
@@ -222,8 +228,16 @@ def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float =
     counts = mapper.hit_count[dr : dr + h, dc : dc + w]
     sums = mapper.hit_sum[dr : dr + h, dc : dc + w]
     occ = (grid.data == OCCUPIED) & (counts > 0)
+    from scipy import ndimage
+
+    win = 2 * max(0, int(pool)) + 1
+    # block sums over the occupied cells (box filter x window area = sum over the window)
+    cnt = ndimage.uniform_filter(np.where(occ, counts, 0).astype(np.float64), win, mode="constant") * win * win
+    sx = ndimage.uniform_filter(np.where(occ, sums[..., 0], 0.0), win, mode="constant") * win * win
+    sy = ndimage.uniform_filter(np.where(occ, sums[..., 1], 0.0), win, mode="constant") * win * win
     mean = np.zeros((h, w, 2))
-    mean[occ] = sums[occ] / counts[occ][:, None]
+    mean[occ, 0] = sx[occ] / cnt[occ]
+    mean[occ, 1] = sy[occ] / cnt[occ]
     # fine pixel coordinates (col, row) of each mean point
     px = np.zeros((h, w, 2), dtype=np.int32)
     px[..., 0] = np.floor((mean[..., 0] - gox) / fine).astype(np.int32)
