@@ -51,3 +51,15 @@ def test_a_stuck_drawer_is_drawer_stuck_never_done(annex) -> None:  # type: igno
     assert out == "drawer_stuck", logs
     assert "did not move" in logs[-1] or "held" in logs[-1]
     assert b.oracle.drawer_opening(key) < 0.01
+
+
+def test_hsr_opens_the_bottom_drawer_with_its_torso_low_and_arm_sloping_down(annex) -> None:  # type: ignore[no-untyped-def]
+    """Issue 10: the bottom drawer's handle (0.2 m) is in the HSR's reach held level only in a
+    12 cm band ahead of the base, with the lift near 0: the base stands where that band puts the
+    hand. Judged from the drawer's joint (truth)."""
+    b = annex("hsr")
+    key = "drawer cabinet/drawer_1"
+    out, r, logs = run_skill(b, "open_drawer", {"drawer": 1}, {})
+    assert out == "succeeded", logs
+    assert b.oracle.drawer_opening(key) > 0.2, logs
+    assert max(b.oracle.drawer_opening(k) for k in b.world.drawers if k != key) < 0.01
