@@ -108,12 +108,21 @@ class SimGripper:
         pl = np.array(self.r.pc.getLinkState(self.r.body, self.pads[0])[0])
         pr = np.array(self.r.pc.getLinkState(self.r.body, self.pads[1])[0])
         axis = pr - pl
+        u = axis / max(float(np.linalg.norm(axis)), 1e-9)
         for bid in sorted(common):
             c = np.array(self.r.pc.getBasePositionAndOrientation(bid)[0])
             t = float((c - pl) @ axis / max(axis @ axis, 1e-9))
-            if 0.1 < t < 0.9:
+            if 0.1 < t < 0.9 and self._from_the_sides(bid, u):
                 return bid
         return None
+
+    def _from_the_sides(self, body: int, u: np.ndarray) -> bool:
+        """Each finger touches ``body`` on a face across the closing axis ``u`` (contact normal
+        within 60 degrees of it): a squeeze. Pads resting on a plate's top face from above touch it
+        with vertical normals; the plate's centre lies between them, and the hold had lifted the
+        plate stuck under the open fingers (a generated home's pick reported it held)."""
+        contacts = self.r.pc.getContactPoints(bodyA=self.r.body, bodyB=body)
+        return all(any(c[3] in links and abs(float(np.dot(c[7], u))) > 0.5 for c in contacts) for links in self.fingers)
 
     def _release(self) -> None:
         if self.hold is not None:

@@ -37,6 +37,9 @@ class Result:
     reason: str = ""
     gap: float = 0.0
     load: float = 0.0
+    tip_z: float | None = None
+    """Where the finger tips closed (map z, encoders and FK): a hand from above stops where the
+    wrist feels the object's top or the support, not at the height it aimed for."""
 
 
 def _R_base(body: Body, grip: Grip) -> np.ndarray:
@@ -167,14 +170,22 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
             return await _abort(sk, body, grip, f"the line to the grasp failed ({r}; tip at {np.round(at, 3).tolist()}, "
                                                 f"aimed at {np.round(grip.tip, 3).tolist()})")
     gap = 0.0
-    sk.ctx.log(f"grasp: tip at {[round(float(v), 3) for v in to_map(body.base_pose(), body.tip())]}, aimed at {[round(float(v), 3) for v in grip.tip]}")
+    tip_at = to_map(body.base_pose(), body.tip())
+    sk.ctx.log(f"grasp: tip at {[round(float(v), 3) for v in tip_at]}, aimed at {[round(float(v), 3) for v in grip.tip]}")
     if not suction:
+        opened = body.gap()
         await body.close_hand()
         await sk.sleep(0.3)
         gap = body.gap()
         sk.ctx.log(f"grasp: closed, finger gap {gap * 1000:.0f} mm")
         if gap < p.min_gap:
             return await _abort(sk, body, grip, f"the fingers closed on nothing (finger gap {gap * 1000:.0f} mm)")
+        if grip.vertical and gap > opened - NOT_CLOSED:
+            # from above, the fingers never moved in: they rest on something (a plate's top face
+            # under the open hand: its weight rode on the pads, and the pick said it was held);
+            # from the side they may barely move and hold (a box's diagonal fills a wide hand)
+            return await _abort(sk, body, grip, f"the fingers did not close (finger gap {gap * 1000:.0f} mm, "
+                                                f"opened {opened * 1000:.0f} mm): they rest on the object, not around it")
     tip_before = body.tip()
     lift = grip.lift
     r = await body.shift(to_base_vec(body, lift), speed=0.06)
@@ -189,21 +200,22 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     if suction:
         if not robot.suction.pressure_sensor:
             return await _abort(sk, body, grip, "the suction lost the object while lifting")
-        return Result(True, "", gap, 0.0)
+        return Result(True, "", gap, 0.0, float(tip_at[2]))
     rose = float(body.tip()[2] - tip_before[2])
     f = body.force_base()
     sk.ctx.log(f"grasp: lift {r} ({rose * 1000:.0f} mm), wrist force {np.round(f, 2).tolist()} N (base frame), gap {body.gap() * 1000:.0f} mm")
     held, why = confirm_hold(rose, float(lift[2]), f, body.gap(), p.min_gap, p.min_load)
     if not held:
         return await _abort(sk, body, grip, why)
-    return Result(True, "", gap, float(np.linalg.norm(f)))
+    return Result(True, "", gap, float(np.linalg.norm(f)), float(tip_at[2]))
 
 
 WEIGHT_SHARE = 0.6
-"""A wrist force change over ``CONTACT_N`` after lifting must point down by at least this share (a
+WEIGHT_CHECK_N = 5.0
+"""A wrist force change over this after lifting must point down by at least ``WEIGHT_SHARE`` (a
 weight hanging from the hand); a hand pressed on or caught on something feels it sideways or
-upwards. Under ``CONTACT_N`` the direction decides nothing: the simulated sensor's reading of a
-light utensil truly held wanders by 1-2 N sideways (the MSR-1's spoons)."""
+upwards. Under it the direction decides nothing: after a lift from above the simulated sensor
+reads 1-3 N sideways beside the weight of a spoon or a candle truly held (both robots)."""
 
 
 def confirm_hold(rose: float, lift: float, force_base: np.ndarray, gap: float, min_gap: float,
@@ -220,7 +232,7 @@ def confirm_hold(rose: float, lift: float, force_base: np.ndarray, gap: float, m
         return False, f"the hand did not rise while lifting ({rose * 1000:.0f} of {lift * 1000:.0f} mm): nothing proves a hold"
     if n < min_load:
         return False, f"no load on the wrist after lifting ({n:.2f} N): the object slipped or stayed"
-    if n > CONTACT_N and f[2] < WEIGHT_SHARE * n:
+    if n > WEIGHT_CHECK_N and f[2] < WEIGHT_SHARE * n:
         return False, (f"the wrist force after lifting is no weight ({np.round(f, 2).tolist()} N, base frame): the hand "
                        "touches something, it does not carry it")
     if gap < min_gap:
@@ -228,6 +240,8 @@ def confirm_hold(rose: float, lift: float, force_base: np.ndarray, gap: float, m
     return True, ""
 
 
+NOT_CLOSED = 0.004
+"""A finger gap after closing within this of the gap before: the fingers never moved in (m)."""
 OPEN_MARGIN = 0.03
 """A hand from above opens to the object's width plus this."""
 

@@ -172,7 +172,8 @@ class Pick(ManipulationSkill):
             res = await execute(self, body, grip)
             if res.ok:
                 support = obj.support_height if obj.support_height is not None else obj.position[2] - obj.extent[2] / 2
-                held = {"motion": motion, "tip_above_bottom": float(grip.tip[2] - support),
+                tip_z = res.tip_z if res.tip_z is not None else float(grip.tip[2])  # where it closed, not aimed
+                held = {"motion": motion, "tip_above_bottom": float(tip_z - support),
                         "footprint": float(max(obj.extent[0], obj.extent[1])), "height": float(obj.extent[2])}
                 await retreat(self, body, grip)
                 if motion != "suction" and body.gap() < body.p.min_gap:
@@ -297,6 +298,14 @@ class Place(ManipulationSkill):
         if not res.ok:
             return self.fail(FAILED, res.reason)
         self.write("held", "")
+        # confirmed by a look, not by the hand having opened: something stands on the support at
+        # the spot (a box put on a table's edge fell to the floor, and place said succeeded)
+        seen = await look_and_measure(self, body, ghost.position, "placed")
+        if seen is None or abs(float(seen[0].support_height or 0.0) - float(spot[2])) > 0.03 \
+                or math.hypot(seen[0].position[0] - spot[0], seen[0].position[1] - spot[1]) > 0.1:
+            where = "nothing" if seen is None else f"{seen[0].label} at {np.round(seen[0].position, 2).tolist()}"
+            return self.fail(FAILED, f"after the release the camera sees {where} on the support at the spot "
+                                     f"{np.round(spot, 2).tolist()}: the object is not where it was put")
         del to_map
         return SUCCEEDED
 

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -34,8 +35,8 @@ def test_a_weight_hanging_from_the_lifted_hand_is_held() -> None:
 @pytest.mark.parametrize(("kw", "why"), [
     ({"rose": 0.004}, "did not rise"),                     # the lift stalled: the load proves nothing
     ({"f": (0.05, 0.02, 0.08)}, "no load"),                # slipped out or stayed on the table
-    ({"f": (0.1, 0.0, -4.0)}, "no weight"),                # the hand pressed on something (pushed upwards)
-    ({"f": (4.5, 0.3, 1.0)}, "no weight"),                 # caught on something: pulled sideways
+    ({"f": (0.1, 0.0, -6.0)}, "no weight"),                # the hand pressed on something (pushed upwards)
+    ({"f": (6.5, 0.3, 1.0)}, "no weight"),                 # caught on something: pulled sideways
     ({"gap": 0.002}, "fingers closed"),                    # nothing between the fingers
     ({"gap": 0.002, "f": (1.28, 0.04, 1.25)}, "fingers closed"),  # tips met under a bar left on the table
 ])
@@ -44,9 +45,10 @@ def test_faults_that_once_read_as_held_are_not(kw, why) -> None:  # type: ignore
     assert not ok and why in reason
 
 
-def test_a_light_utensil_held_reads_sideways_and_is_still_held() -> None:
-    # the simulated sensor's reading of a 40 g spoon truly held wanders 1-2 N sideways (MSR-1)
+def test_a_light_thing_held_from_above_reads_sideways_and_is_still_held() -> None:
+    # after a lift from above the simulated sensor reads 1-3 N sideways beside the weight (MSR-1)
     assert hold(f=(-2.37, 0.01, -0.39))[0]
+    assert hold(f=(-3.02, 0.14, 0.49))[0]
 
 
 # -- the free spot, seen past the held object -------------------------------------------------
@@ -89,3 +91,41 @@ def test_free_spot_merges_several_views() -> None:
     b = dataclasses.replace(a, depth=np.full_like(a.depth, np.nan))  # a view that saw nothing
     tip = np.array([1.0, 0.0, 0.75 + 0.5 - 0.12])
     assert free_spot([a, b], centre, 0.07, robot_xy, height=0.75, exclude=[(tip, 0.15), None]) is not None
+
+
+# -- the simulated hand's hold gate: a squeeze, not pads resting on a face -------------------
+
+class _FakeClient:
+    """Just what ``SimGripper._squeezed`` asks PyBullet: contacts, link and body positions."""
+
+    def __init__(self, normal: tuple[float, float, float]) -> None:
+        self.normal = normal
+
+    def getContactPoints(self, bodyA=None, bodyB=None):  # PyBullet's names
+        # (flag, A, B, linkA, linkB, posA, posB, normalOnB, distance, force): one contact per pad
+        return [(0, 1, 7, link, -1, (0, 0, 0), (0, 0, 0), self.normal, 0.0, 5.0) for link in (10, 20)]
+
+    def getLinkState(self, body, link):
+        return ((0.0, -0.05 if link == 10 else 0.05, 0.8),)
+
+    def getBasePositionAndOrientation(self, body):
+        return ((0.0, 0.0, 0.78), (0.0, 0.0, 0.0, 1.0))
+
+
+def _gripper(normal: tuple[float, float, float]):  # type: ignore[no-untyped-def]
+    from sim.parts.gripper import SimGripper
+
+    g = SimGripper.__new__(SimGripper)
+    g.r = SimpleNamespace(body=1, pc=_FakeClient(normal), movable_bodies=lambda: [7])
+    g.pads, g.fingers = [10, 20], [{10}, {20}]
+    return g
+
+
+def test_pads_resting_on_a_plate_from_above_do_not_hold_it() -> None:
+    # the generated home's plate: both pads on its top face (vertical normals), its centre between
+    # them; the hold had lifted it stuck under the open fingers and the pick said it was held
+    assert _gripper((0.0, 0.0, 1.0))._squeezed() is None
+
+
+def test_pads_squeezing_from_the_sides_hold() -> None:
+    assert _gripper((0.0, 1.0, 0.0))._squeezed() == 7
