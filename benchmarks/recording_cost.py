@@ -86,14 +86,28 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
     built = time.perf_counter()
     runner = Runner(root_node(mf), backend=backend, blackboard=global_blackboard(mf), max_time=300.0)
     rec = None
+    own = 0.0  # the recorder's CPU seconds on this thread: attach, every tick's hook, close
     if mcap is not None:
         from engine.recording import Recorder, attach
 
+        c = time.thread_time()
         rec = attach(runner, Recorder(mcap, image_hz=image_hz, image_scale=image_scale), backend)
+        own += time.thread_time() - c
+        tick = rec.tick
+
+        def timed_tick(info: Any) -> None:
+            nonlocal own
+            c = time.thread_time()
+            tick(info)
+            own += time.thread_time() - c
+
+        runner.hooks[runner.hooks.index(tick)] = timed_tick
     result = runner.run()
     ran = time.perf_counter()
     if rec is not None:
+        c = time.thread_time()
         rec.close()  # waits for the worker's last frames
+        own += time.thread_time() - c
     closed = time.perf_counter()
     p = backend.oracle.robot_pose()
     backend.close()
@@ -103,6 +117,7 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
     workers = [w for w in workers if w is not None]
     return {"wall": wall, "build": built - t0, "run": ran - built, "close": closed - ran, "cpu": cpu, "worker_cpu": sum(w.cpu or 0.0 for w in workers),
             "worker_start": sum(w.startup_cpu or 0.0 for w in workers),
+            "own": own + sum(sum(w.thread_cpu.values()) for w in workers),
             "phases": {k: sum(w.phases.get(k, 0) for w in workers) for k in ("pose", "render", "noise", "encode", "scan",
                                                                               "images", "scans", "start_renderer",
                                                                               "start_world")},
@@ -137,7 +152,8 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
                   f"wall {plain['wall']:.2f} -> {rec['wall']:.2f} s ({100 * (rec['wall'] / plain['wall'] - 1):+.1f} %; "
                   f"build {plain['build']:.2f} -> {rec['build']:.2f}, ticks {plain['run']:.2f} -> {rec['run']:.2f}, "
                   f"waiting for the last frames {rec['close']:.2f}); "
-                  f"CPU main {plain['cpu']:.2f} -> {rec['cpu']:.2f} s, render worker {rec['worker_cpu']:.2f} s "
+                  f"CPU main {plain['cpu']:.2f} -> {rec['cpu']:.2f} s (the recorder's own {rec['own']:.2f} s), "
+                  f"render worker {rec['worker_cpu']:.2f} s "
                   f"({rec['worker_start']:.2f} s of it its start, {rec['started']}); {rec['sim']:.2f} s simulated, "
                   f"{rec['counts'].get('/camera/color', 0)} images, {path.stat().st_size / 1e6:.1f} MB; "
                   f"unchanged by recording: {'yes' if unchanged else f'NO ({d:.6f} m apart)'}"
@@ -154,6 +170,7 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
     plain_cpu = sum(p["cpu"] for p, _ in pairs)
     rec_cpu = sum(r["cpu"] for _, r in pairs)
     worker = sum(r["worker_cpu"] for _, r in pairs)
+    own = sum(r["own"] for _, r in pairs)
     overhead = rec_wall / plain_wall - 1
     cpu_overhead = (rec_cpu + worker) / plain_cpu - 1
     verdict = "meets" if overhead <= TARGET else "MISSES"
@@ -163,7 +180,13 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
     print(f"   CPU seconds: main plain {plain_cpu:.2f}, recording {rec_cpu:.2f} ({100 * (rec_cpu / plain_cpu - 1):+.1f} %) "
           f"+ render worker {worker:.2f} = {100 * cpu_overhead:+.1f} % total; runs unchanged by recording: "
           f"{same}/{len(pairs)}", flush=True)
-    return {"overhead": overhead, "cpu_overhead": cpu_overhead, "same": same, "pairs": len(pairs)}
+    waits = sum(r["close"] for _, r in pairs)
+    print(f"   the recorder's own CPU in the main process (its hook, attach, close, the pipe threads; timed "
+          f"directly, free of the run-to-run noise above): {own:.2f} s = {100 * own / plain_cpu:+.1f} % of the plain "
+          f"runs' CPU; waiting for the last frames {waits:.2f} s = {100 * waits / plain_wall:+.1f} % of their wall "
+          f"(with a core free for the worker, these two are the wall overhead)", flush=True)
+    return {"overhead": overhead, "cpu_overhead": cpu_overhead, "same": same, "pairs": len(pairs),
+            "own": own / plain_cpu}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -263,6 +263,8 @@ class RenderWorker:
         self.started: str | None = None
         """How the worker process was started: ``fork`` (from the zygote) or ``spawn``."""
         self.cpu: float | None = None
+        self.thread_cpu: dict[str, float] = {}
+        """CPU seconds of the sender (``tx``) and receiver (``rx``) threads, once they have ended."""
         self.phases: dict[str, float] = {}
         """Once closed: the worker's CPU seconds per phase (pose, render, noise, encode, scan) and
         its counts of images and scans."""
@@ -279,7 +281,7 @@ class RenderWorker:
         self._out.put(setup)
         # starting a Python process takes a second or more on a loaded machine: the run goes on
         # meanwhile, its snapshots waiting in the queue
-        self._sender = threading.Thread(target=self._send, name="homebot-render-tx", daemon=True)
+        self._sender = threading.Thread(target=self._timed, args=(self._send, "tx"), name="homebot-render-tx", daemon=True)
         self._sender.start()
 
     def _start(self) -> None:
@@ -294,7 +296,7 @@ class RenderWorker:
                     self.started = "fork"
         if forked is not None:
             self.proc, self._req, self._res = forked
-            self._receiver = threading.Thread(target=self._receive, name="homebot-render-rx", daemon=True)
+            self._receiver = threading.Thread(target=self._timed, args=(self._receive, "rx"), name="homebot-render-rx", daemon=True)
             self._receiver.start()
             return
         self.started = "spawn"
@@ -307,9 +309,17 @@ class RenderWorker:
         finally:
             req_r.close()
             res_w.close()
-        self._receiver = threading.Thread(target=self._receive, name="homebot-render-rx", daemon=True)
+        self._receiver = threading.Thread(target=self._timed, args=(self._receive, "rx"), name="homebot-render-rx", daemon=True)
         self._receiver.start()
         self.proc = proc
+
+    def _timed(self, body: Any, name: str) -> None:
+        """Run a pipe thread's body; its CPU seconds (this process's share of the worker's cost:
+        pickling the snapshots, unpickling the frames) go to :attr:`thread_cpu`."""
+        try:
+            body()
+        finally:
+            self.thread_cpu[name] = time.thread_time()
 
     def _alive(self) -> bool:
         return self._sender.is_alive() if self.proc is None else self.proc.is_alive()
