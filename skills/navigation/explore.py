@@ -6,8 +6,10 @@ wheel odometry and the IMU as the prior, scan matching against the map so far as
 correction; the only absolute pose is the initial one), find the
 frontiers (reachable free space next to unknown space; Yamauchi 1997), plan to the nearest one
 with the navigation planner on the map so far, and drive there with the path follower, scanning
-every tick. It stops when no reachable frontier is left or the time budget is spent. Nothing is
-read from the world file's geometry: what is in the map is what the laser saw.
+every tick. It stops when no reachable frontier is left, when the last 150 s mapped less than
+1 m^2 of new map (what is left is unknown the laser only grazes), or when the time budget is
+spent. Nothing is read from the world file's geometry: what is in the map is what the laser saw.
+Paths are string-pulled and driven at top speed from 0.25 m beyond the footprint on.
 
 A frontier is unknown space that touches known free space (the inside of a cabinet, walled in by
 the cells the laser hit, is not one), and a target counts as explored once no such unknown is
@@ -118,6 +120,7 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
         robot.base.command_velocity(0.0, 0.0, 0.0)
         return t
     reason = "no reachable frontier left"
+    progress: list[tuple[float, int]] = []  # (t, free cells) at each trip's start
     while t < budget:
         here = slam.pose
         # furniture seen only as legs filled in, as in the map it writes: on the bare grid the
@@ -159,8 +162,16 @@ def explore(robot, step: Callable[[float], None], limits: BaseLimits, half_exten
             failed.append(target)
             continue
         goals += 1
-        log(f"t={t:6.1f}s frontier {goals} at ({target[0]:.2f}, {target[1]:.2f}), {path.length:.2f} m")
-        fol = PathFollower(path.profile, math.atan2(target[1] - here[1], target[0] - here[0]), limits,
+        known_now = int((np.abs(mapper.logodds) > 0.5).sum())
+        progress.append((t, known_now))
+        if _no_new_floor(progress, t, mapper.resolution):
+            reason = (f"nothing new in the last {GAIN_WINDOW:.0f} s (less than {GAIN_MIN_M2:g} m^2 mapped): what is "
+                      f"left is unknown the laser only grazes")
+            break
+        log(f"t={t:6.1f}s frontier {goals} at ({target[0]:.2f}, {target[1]:.2f}), {path.length:.2f} m, "
+            f"{known_now * mapper.resolution**2:.1f} m^2 known")
+        fol = PathFollower(_explore_profile(path, planner, limits), math.atan2(target[1] - here[1], target[0] - here[0]),
+                           limits,
                            config=FollowerConfig(goal_tolerance=0.1, yaw_tolerance=math.pi))
         t_goal = t
         seen = False
@@ -213,6 +224,47 @@ Smaller frontiers (a gap between a cabinet and the wall) are not worth a trip.""
 SCAN_EVERY = 2
 """While driving, a scan is integrated every this many ticks (5 Hz at dt 0.1: 6 cm apart at top
 speed, plenty for ICP, and half the mapping cost)."""
+
+
+GAIN_WINDOW = 150.0
+"""Simulated seconds over which exploring must map new floor to go on (longer than one trip,
+which is cut at 60 s, so a drive across the house to a far frontier does not stop it: with 90 s,
+generated:0 stopped at 169 s after a 50 s drive to the study's door, two rooms unentered; it
+mapped 1.1 m^2 in the 116 s from 79 s to 195 s and then two more rooms)."""
+GAIN_MIN_M2 = 1.0
+"""Area (m^2, free or occupied) the last :data:`GAIN_WINDOW` s must add to the map: below it, the frontiers left are
+unknown the noisy beams only graze (under a bed, behind a chair's legs, a doorway's jamb), each
+trip to one clearing a few cells and leaving the next (the 6-room homes spent their last minutes
+so until the 600 s budget). explore_lite's progress timeout, judged by mapped area, not motion."""
+FULL_SPEED_CLEARANCE = 0.25
+"""Exploring, the base reaches top speed this far (m) beyond its footprint from the map's
+obstacles (navigation's profile: 0.6 m). The exact planner's paths run along the inflated
+obstacles, so with 0.6 m the robot crawled at 0.06-0.08 m/s through most of a home."""
+
+
+def _no_new_floor(progress: list[tuple[float, int]], t: float, resolution: float) -> bool:
+    """Has the mapped (known) area grown by less than :data:`GAIN_MIN_M2` over the last
+    :data:`GAIN_WINDOW` s? ``progress``: (time, known cells) at the start of each trip, oldest first."""
+    if not progress or t - progress[0][0] < GAIN_WINDOW:
+        return False
+    before = [n for tt, n in progress if tt <= t - GAIN_WINDOW]
+    return bool(before) and (progress[-1][1] - before[-1]) * resolution**2 < GAIN_MIN_M2
+
+
+def _explore_profile(path, planner: NavPlanner, limits: BaseLimits):  # type: ignore[no-untyped-def]
+    """The exact path string-pulled into straight segments (its 8-connected zigzag made every
+    cell a corner to slow down for) with :data:`FULL_SPEED_CLEARANCE`'s speed profile."""
+    from skills.navigation.smoothing import smooth, speed_profile
+
+    cm = planner.costmap
+    cells = smooth(list(path.cells), cm, planner.comfort) if len(path.cells) > 2 else list(path.cells)
+    rr = np.array([c[0] for c in cells])
+    cc = np.array([c[1] for c in cells])
+    wx, wy = cm.grid.cell_to_world(rr, cc)
+    pts = np.column_stack([np.atleast_1d(wx), np.atleast_1d(wy)])
+    pts[0], pts[-1] = path.waypoints[0], path.waypoints[-1]
+    return speed_profile(pts, cm, limits.max_linear_speed, limits.max_linear_acceleration,
+                         full_speed_clearance=FULL_SPEED_CLEARANCE)
 
 
 REVISIT_RADIUS = 0.5

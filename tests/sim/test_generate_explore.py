@@ -106,3 +106,64 @@ def test_held_short_of_a_target_the_robot_steps_away_from_the_corner_it_is_boxed
     ax, ay = _away_from_obstacles(m, (0.4, 0.8, 0.0))
     assert ax > 0.3 and ay > 0.3 and abs(math.hypot(ax, ay) - 1.0) < 1e-9
     assert _away_from_obstacles(m, (2.0, 2.5, math.pi / 2)) == pytest.approx((0.0, -1.0), abs=1e-9)
+
+
+def test_a_twist_drives_the_body_along_its_true_heading_whatever_the_estimate(make_backend) -> None:
+    """``command_velocity`` is a body-frame twist: on a real base the wheels push along the body's
+    own heading, whatever the localiser believes. The simulated base moved along the *believed*
+    heading, so exploring with a wrong estimate (the apartment's shipped map during a map build)
+    drove 'forward' sideways or backwards and boxed the robot in the bedroom (issue 17). Judged
+    from the oracle's pose: the localiser is told a heading 90 degrees off, forward still goes
+    forward."""
+    from robots.hal import Pose2D
+
+    b = make_backend(world="lab", people=False, map="/nonexistent.yaml")
+    t0 = b.oracle.robot_pose()
+    est = b.robot.base.pose
+    b.robot.base.set_initial_pose(Pose2D(est.x, est.y, est.yaw + math.pi / 2), 0.001, 0.001)
+    for _ in range(20):
+        b.robot.base.command_velocity(0.15, 0.0, 0.0)
+        b.step(0.1)
+    t1 = b.oracle.robot_pose()
+    moved = math.hypot(t1.x - t0.x, t1.y - t0.y)
+    heading = math.atan2(t1.y - t0.y, t1.x - t0.x)
+    assert moved > 0.2
+    assert abs(math.remainder(heading - t0.yaw, 2 * math.pi)) < math.radians(3)
+
+
+def test_exploring_stops_when_the_last_150_s_mapped_nothing_new() -> None:
+    """The stop criterion of the 6-room homes: mapped area per trip start; under 1 m^2 gained in
+    150 s ends exploring, a long quiet spell alone (under 150 s) does not."""
+    from skills.navigation.explore import _no_new_floor
+
+    cell = 0.05**2
+    grow = [(float(t), int(t * 2.0 / cell)) for t in range(0, 300, 10)]  # 2 m^2 a second
+    assert not _no_new_floor(grow, 290.0, 0.05)
+    flat = grow[:10] + [(float(t), grow[9][1] + 10) for t in range(100, 300, 10)]  # 0.025 m^2 since t = 90
+    assert not _no_new_floor(flat[:24], 230.0, 0.05)  # only 140 s quiet
+    assert _no_new_floor(flat, 290.0, 0.05)
+    assert not _no_new_floor(flat[:3], 20.0, 0.05)  # too early to judge
+
+
+def test_an_exploration_trip_is_string_pulled_and_faster_but_keeps_its_clearance() -> None:
+    """The exact planner's 8-connected path hugs the inflated obstacles and turned at every cell;
+    exploring drives it string-pulled with top speed from 0.25 m beyond the footprint: shorter in
+    time, never closer to an obstacle than the grid path was."""
+    from skills.navigation.explore import _explore_profile
+    from skills.navigation.grid import OccupancyGrid
+    from skills.navigation.limits import BaseLimits
+    from skills.navigation.planner import NavPlanner
+
+    d = np.full((60, 200), 100, np.int8)
+    d[5:55, 2:198] = 0
+    d[5:30, 90:100] = 100  # a cabinet from the south wall
+    g = OccupancyGrid(d, 0.05, (0.0, 0.0, 0.0))
+    lim = BaseLimits.for_robot("hsr")
+    pl = NavPlanner(g, lim.radius + 0.03, lim.max_linear_speed, lim.max_linear_acceleration, mode="exact", landmarks=0)
+    p = pl.plan((0.5, 1.0), (9.0, 1.0))
+    prof = _explore_profile(p, pl, lim)
+    assert prof.duration() < 0.85 * p.profile.duration()
+    assert np.allclose(prof.xy[0], p.profile.xy[0]) and np.allclose(prof.xy[-1], p.profile.xy[-1])
+    r, c = g.world_to_cell(prof.xy[:, 0], prof.xy[:, 1])
+    assert pl.costmap.traversable[r, c].all()
+    assert prof.v.max() <= lim.max_linear_speed + 1e-9
