@@ -41,6 +41,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     t.add_argument("--lr", type=float, default=2e-3, help="peak learning rate (default 0.002)")
     t.add_argument("--width", type=int, default=24, help="base channel width of the network (default 24)")
     t.add_argument("--seed", type=int, default=0, help="random seed (default 0)")
+    t.add_argument("--focus", default=None, help="comma-separated classes whose images are drawn three times as often "
+                   "(a fine-tune's hard examples), e.g. 'iced tea,fork'")
     t.add_argument("--init", default=None, help="go on training from these PyTorch weights (the .pt an earlier run wrote)")
     t.add_argument("--threads", type=int, default=1, help="torch threads (default 1: on a shared machine more threads "
                    "spin against each other; a step was 10x slower with 2 under load)")
@@ -91,7 +93,8 @@ def _train(args: argparse.Namespace) -> int:
                            info=f"step {p['step']}  loss {p['loss']:.3f} (heat {p['focal']:.3f} size {p['size']:.3f} off {p['offset']:.3f})")
 
         r = train(data_yaml, out, minutes=args.minutes, batch=args.batch, lr=args.lr, width=args.width, seed=args.seed,
-                  threads=args.threads, progress=progress, init=Path(args.init) if args.init else None)
+                  threads=args.threads, progress=progress, init=Path(args.init) if args.init else None,
+                  focus=[n.strip() for n in args.focus.split(",") if n.strip()] if args.focus else None)
     print(f"wrote {out} ({r['bytes'] / 1e6:.2f} MB, {r['classes']} classes): {r['steps']} steps, {r['crops']} crops of "
           f"{r['images']} images in {r['seconds'] / 60:.1f} min, final loss {r['loss']:.3f}")
     return 0

@@ -141,11 +141,12 @@ def _crop(sample: Sample, rng: np.random.Generator) -> tuple[np.ndarray, np.ndar
 
 def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr: float = 2e-3, width: int = 24,
           seed: int = 0, threads: int | None = None, progress: Callable[[dict], None] | None = None,
-          init: Path | None = None) -> dict:
+          init: Path | None = None, focus: list[str] | None = None) -> dict:
     """Train for ``minutes`` of wall clock, export ``out`` (.onnx) and a ``.yaml`` of names beside it.
 
     The PyTorch weights go beside it too (``.pt``, not needed at run time): ``init=`` that file to
-    go on training a model instead of starting afresh.
+    go on training a model instead of starting afresh. ``focus`` names classes whose images are
+    drawn three times as often (hard-example emphasis for a fine-tune).
     """
     try:
         import torch
@@ -161,6 +162,14 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
     if not samples:
         raise HomebotError(f"{data_yaml}: no training images", hint="build a data set with `homebot dataset build`")
     n_classes = len(names)
+    unknown = sorted(set(focus or ()) - set(names))
+    if unknown:
+        raise HomebotError(f"--focus: {', '.join(unknown)} not among the data set's classes", hint=", ".join(names))
+    draw = None  # image sampling probabilities (None: uniform)
+    if focus:
+        want = [names.index(n) for n in focus]
+        w = np.array([3.0 if np.isin(smp.boxes[:, 0].astype(int), want).any() else 1.0 for smp in samples])
+        draw = w / w.sum()
     model = CenterNetSmall(n_classes, width)
     if init is not None:
         model.load_state_dict(torch.load(str(init), map_location="cpu"))
@@ -178,7 +187,7 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
             g["lr"] = lr * min(1.0, (step + 1) / 50) * (0.5 * (1 + math.cos(math.pi * frac)) * 0.97 + 0.03)
         imgs, heats, inds, sizes, offs, masks, weights = [], [], [], [], [], [], []
         for _ in range(batch):
-            s = samples[int(rng.integers(len(samples)))]
+            s = samples[int(rng.integers(len(samples))) if draw is None else int(rng.choice(len(samples), p=draw))]
             img, boxes, ignore = _crop(s, rng)
             if rng.random() < 0.5:
                 img = img[:, ::-1]
