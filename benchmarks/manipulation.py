@@ -7,12 +7,15 @@ robot's own depth image around where the world file put it (perception on: nothi
 the oracle before the run), runs the skill through the engine, and judges the result from the
 world's truth afterwards (oracle): the object is in the gripper and off its support (pick
 motions), on the target surface (place), the door open more than 60 degrees, the drawer out more
-than 20 cm, the refrigerator door open more than 60 degrees.
+than 20 cm, the refrigerator door open more than 60 degrees (even seeds the lab's, odd seeds the
+apartment kitchen's, its hinge beside a wall), and for the hand-overs with a simulated person's
+hand (``sim.people_hands``) the object in the gripper (``take``) or in the person's hand
+(``hand_over``).
 
     homebot bench manipulation [--robot hsr|msr1] [--seeds 100-149] [--only high_horizontal,door] [--perception pipeline|depth] [--jsonl]
 
-Tune on seeds 0-19; report other seeds. Targets: each arm motion and place 95 %; door, drawer and
-refrigerator 90 %. An episode the robot's hardware cannot do (suction on the MSR-1) is listed as
+Tune on seeds 0-19; report other seeds. Targets: each arm motion, place and hand-over 95 %; door,
+drawer and refrigerator 90 %. An episode the robot's hardware cannot do (suction on the MSR-1) is listed as
 such and counted as neither.
 """
 
