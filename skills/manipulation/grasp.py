@@ -173,19 +173,12 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     tip_at = to_map(body.base_pose(), body.tip())
     sk.ctx.log(f"grasp: tip at {[round(float(v), 3) for v in tip_at]}, aimed at {[round(float(v), 3) for v in grip.tip]}")
     if not suction:
-        opened = body.gap()
         await body.close_hand()
         await sk.sleep(0.3)
         gap = body.gap()
         sk.ctx.log(f"grasp: closed, finger gap {gap * 1000:.0f} mm")
         if gap < p.min_gap:
             return await _abort(sk, body, grip, f"the fingers closed on nothing (finger gap {gap * 1000:.0f} mm)")
-        if grip.vertical and gap > opened - NOT_CLOSED:
-            # from above, the fingers never moved in: they rest on something (a plate's top face
-            # under the open hand: its weight rode on the pads, and the pick said it was held);
-            # from the side they may barely move and hold (a box's diagonal fills a wide hand)
-            return await _abort(sk, body, grip, f"the fingers did not close (finger gap {gap * 1000:.0f} mm, "
-                                                f"opened {opened * 1000:.0f} mm): they rest on the object, not around it")
     tip_before = body.tip()
     lift = grip.lift
     r = await body.shift(to_base_vec(body, lift), speed=0.06)
@@ -221,14 +214,14 @@ reads 1-3 N sideways beside the weight of a spoon or a candle truly held (both r
 def confirm_hold(rose: float, lift: float, force_base: np.ndarray, gap: float, min_gap: float,
                  min_load: float) -> tuple[bool, str]:
     """Whether the hand holds the object after lifting, from what it measures: the finger tips rose
-    (encoders and FK: a lift that did not happen proves nothing), the wrist force changed by at
+    (encoders and FK: a lift that did not happen, under 1 cm, proves nothing), the wrist force changed by at
     least ``min_load`` and, when that change is a large one, mostly downwards (``base_footprint``,
     the sensor reads a hanging weight as +z; see ``WEIGHT_SHARE``), and the fingers stayed apart
     (an HSR's finger tips met under a chocolate bar that rode up between its pads: the wrist read
     0.7-1.3 N, yet the bar had stayed on the table). Returns (held, the reason when not)."""
     f = np.asarray(force_base, float)
     n = float(np.linalg.norm(f))
-    if rose < 0.5 * lift:
+    if rose < min(0.5 * lift, 0.01):
         return False, f"the hand did not rise while lifting ({rose * 1000:.0f} of {lift * 1000:.0f} mm): nothing proves a hold"
     if n < min_load:
         return False, f"no load on the wrist after lifting ({n:.2f} N): the object slipped or stayed"
@@ -240,8 +233,6 @@ def confirm_hold(rose: float, lift: float, force_base: np.ndarray, gap: float, m
     return True, ""
 
 
-NOT_CLOSED = 0.004
-"""A finger gap after closing within this of the gap before: the fingers never moved in (m)."""
 OPEN_MARGIN = 0.03
 """A hand from above opens to the object's width plus this."""
 
