@@ -16,12 +16,15 @@ plain run left it (``backend.oracle``) after the same simulated time, i.e. recor
 nothing the robot did. Printed per mission: the wall-time overhead of the sums (the target,
 issue 12: <= 10 %) with the spread of the pairs (min / median / max), and the CPU seconds of
 the main process (its threads included) and of the render worker (its own process; its start,
-i.e. building its copy of the world, shown apart). On a loaded machine wall time tracks total
-CPU; on an idle two-core machine the worker runs beside the mission on the other core.
+i.e. loading its renderer and building its copy of the world, shown apart, and its cost per
+image by phase), and the recorder's own CPU in the main process timed directly (its tick hook,
+attach, close, the worker's pipe threads) with the wait for the last frames. On a loaded
+machine wall time tracks total CPU; with a core free for the worker, the worker runs beside the
+mission and the wall overhead is the recorder's own share plus that wait.
 
-Missions: ``smoke`` (missions/smoke.yaml, 11.65 s simulated, the issue's example) and ``tour2``
+Missions: ``smoke`` (missions/smoke.yaml, about 12 s simulated, the issue's example) and ``tour2``
 (the first two legs of missions/tour.yaml: open the bedroom door, drive to the desk, then to
-the hallway cabinet; navigation with the localiser, about 40 s simulated).
+the hallway cabinet; navigation with the localiser, about 42 s simulated).
 
   homebot bench recording_cost --seeds 0-1
   homebot bench recording_cost --seeds 0-0 --repeats 3 --missions smoke

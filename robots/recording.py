@@ -247,12 +247,18 @@ class RobotCollector:
         self._speech(rec)
 
     def _joint_values(self) -> dict[str, float]:
+        """The encoders: ``arm.joint_state`` (one read of every moving joint, head included),
+        else ``arm.joint_positions`` and the head's pan and tilt; mimic joints follow."""
         r = self.robot
         q: dict[str, float] = {}
         if r.has("arm"):
-            q.update(r.arm.joint_positions)
+            try:
+                js = r.arm.joint_state
+                q.update(zip(js.names, (float(v) for v in js.positions), strict=True))
+            except (AttributeError, NotImplementedError, TypeError, ValueError):
+                q.update(r.arm.joint_positions)
         head = self.desc.head
-        if r.has("head") and head is not None:
+        if r.has("head") and head is not None and not (head.pan_joint in q and head.tilt_joint in q):
             q[head.pan_joint] = float(r.head.pan)
             q[head.tilt_joint] = float(r.head.tilt)
         q.update(self.desc.mimic_targets(q))
@@ -262,7 +268,7 @@ class RobotCollector:
         from foxglove.messages import FrameTransform, FrameTransforms, Vector3
 
         base = self.robot.base
-        est = base.localisation.pose
+        est = base.pose  # the localiser's estimate (its status would also weigh every particle)
         odo = base.odometry
         # map -> odom = estimate * odometry^-1 (what amcl publishes)
         dyaw = est.yaw - odo.yaw

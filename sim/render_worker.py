@@ -38,6 +38,7 @@ import socket
 import struct
 import threading
 import time
+import weakref
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
 from typing import Any
@@ -55,14 +56,31 @@ class Frame:
     scan: tuple[str, np.ndarray] | None = None
 
 
+_LAYOUT: weakref.WeakKeyDictionary[Any, tuple[int, list[list[int]]]] = weakref.WeakKeyDictionary()
+"""Per client object: (its number of bodies, each body's joint indices). A body's joints never
+change; a body added or removed changes the count, and the layout is read again."""
+
+
 def snapshot(pc: Any) -> list[tuple[Any, Any, list[float]]]:
-    """Every body's base pose and joint positions: all the worker needs to pose its copy."""
+    """Every body's base pose and joint positions: all the worker needs to pose its copy.
+    Called at every capture, so straight to pybullet's functions (no BulletClient indirection)."""
+    import pybullet as pb
+
+    cid = getattr(pc, "_client", None)
+    if cid is None:  # not a BulletClient: its own methods
+        return [(*pc.getBasePositionAndOrientation(bid),
+                 [s[0] for s in pc.getJointStates(bid, range(pc.getNumJoints(bid)))] if pc.getNumJoints(bid) else [])
+                for bid in range(pc.getNumBodies())]
+    n = pb.getNumBodies(physicsClientId=cid)
+    known = _LAYOUT.get(pc)
+    if known is None or known[0] != n:
+        known = _LAYOUT[pc] = (n, [list(range(pb.getNumJoints(bid, physicsClientId=cid))) for bid in range(n)])
+    layout = known[1]
+    base, joints = pb.getBasePositionAndOrientation, pb.getJointStates
     out = []
-    for bid in range(pc.getNumBodies()):
-        pos, orn = pc.getBasePositionAndOrientation(bid)
-        n = pc.getNumJoints(bid)
-        q = [s[0] for s in pc.getJointStates(bid, range(n))] if n else []
-        out.append((pos, orn, q))
+    for bid, idx in enumerate(layout):
+        pos, orn = base(bid, physicsClientId=cid)
+        out.append((pos, orn, [s[0] for s in joints(bid, idx, physicsClientId=cid)] if idx else []))
     return out
 
 
