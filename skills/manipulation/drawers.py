@@ -140,9 +140,9 @@ def find_open_drawer(image, front_hint: np.ndarray, normal: np.ndarray, half_wid
     """(a point on the open drawer's front panel to push, map xyz; how far it stands out of the
     cabinet's front plane, m; the front's height range) on a cabinet near ``front_hint`` facing ``normal``, or None.
 
-    The cabinet's front plane is the commonest depth of the points above the plinth (the closed
-    fronts, the carcass edges); an open drawer's front is the commonest depth of the points more
-    than 6 cm nearer the robot. The push point is low on that front, clear of its handle."""
+    The cabinet's front plane is the farthest strong depth of the points above the plinth that
+    reaches the cabinet's top (the closed fronts, the carcass edges); an open drawer's front is the
+    commonest depth of the points more than 6 cm nearer the robot. The push point is low on that front, clear of its handle."""
     P = cloud(image, front_hint, 0.8)
     n = np.asarray(normal[:2], float)
     lateral = np.array([-n[1], n[0]])
@@ -154,9 +154,12 @@ def find_open_drawer(image, front_hint: np.ndarray, normal: np.ndarray, half_wid
     if len(bins) < 3:
         return None
     hist, edges = np.histogram(off, bins)
-    # the cabinet: the farthest strong level (an open drawer's front is nearer the robot)
+    # the cabinet: of the strong levels reaching (within 3 cm) as high as any, the farthest (an
+    # open drawer's front is nearer the robot; the back panel inside a drawer pulled 25 cm out is
+    # a strong level farther than the front, but it does not reach the cabinet's top)
     strong = np.flatnonzero(hist >= 0.25 * hist.max())
-    plane = float(edges[strong.min()] + 0.0025)
+    tops = np.array([np.percentile(P[(off >= edges[k]) & (off < edges[k + 1]), 2], 97) for k in strong])
+    plane = float(edges[strong[tops >= tops.max() - 0.03].min()] + 0.0025)
     out = P[(off > plane + 0.06) & (off < plane + 0.6)]
     if len(out) < 60:
         return None
