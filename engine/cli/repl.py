@@ -37,7 +37,9 @@ Its clauses and tasks are shown and the tasks are queued for the robot. When a p
 could mean two things ("...and give it": to you, or to Morgan?) the robot asks one question
 and the next line answers it ("me", "Morgan"). Errors and "not queued" go to stderr.
   :help            this text
-  :tasks           the queue: running, pending and finished tasks
+  :tasks           the queue: running, pending and finished tasks, the active states and
+                   what perception last saw
+  :watch [SECONDS] a live panel of the same until the queue is idle (Ctrl-C back to the prompt)
   :pause           start no new task (the running one goes on); :resume to go on
   :cancel          halt the running task (the robot stops, the skills clean up)
   :clear           drop the pending tasks
@@ -54,7 +56,7 @@ examples:
   echo "go to the kitchen" | homebot repl --backend dry
   homebot repl --backend sim --mcap session.mcap --live   # record it, and watch it in Foxglove"""
 
-COMMANDS = (":help", ":tasks", ":pause", ":resume", ":cancel", ":clear", ":wait", ":arena", ":quit")
+COMMANDS = (":help", ":tasks", ":watch", ":pause", ":resume", ":cancel", ":clear", ":wait", ":arena", ":quit")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -105,6 +107,11 @@ class Session:
         self._reported = 0  # task records already announced
         self.record_args: Any = None  # the --mcap/--live options (homebot repl), or None
         self.recorder: Any = None
+        from engine.cli.repl_view import PerceptionWatch
+
+        self.watch = PerceptionWatch()  # what perception last wrote (the runner's trace, filtered)
+        self.active: list[str] = []  # the active state paths after the last tick
+        self.t = 0.0
 
     # -- the queue ----------------------------------------------------------------------------
     def missing_machines(self, kinds: list[str]) -> list[str]:
@@ -124,7 +131,10 @@ class Session:
             prepare_recording(self.record_args)
         self.backend = backend_factory(self.backend_name)(robot=self.robot, world=self.world, seed=0)
         self.queue = TaskQueue(task_factory(self.tasks_dir), keep_alive=True, policy="skip")
-        self.runner = Runner(self.queue, backend=self.backend, realtime=True, hooks=[self._report], log=self._log)
+        from engine.trace import Tracer
+
+        self.runner = Runner(self.queue, backend=self.backend, realtime=True, hooks=[self._report], log=self._log,
+                             tracer=Tracer(self.watch))
         if self.record_args is not None:  # --mcap / --live: recorded from the first tick on
             from engine.cli.run import start_recording
 
@@ -142,6 +152,7 @@ class Session:
     def _report(self, info: Any) -> None:
         """Runner hook (queue thread): say when a task ends, with the robot's clock and, for a
         failure, the reason its skill gave (e.g. ``no_valid_path: the door to the bedroom is closed``)."""
+        self.active, self.t = list(info.active), info.t
         records = info.queue.snapshot().records
         for rec in records[self._reported:]:
             mark = "ok" if rec.succeeded else "!!"
@@ -177,17 +188,62 @@ class Session:
         if self.queue is None:
             self.out.print("no task queued yet")
             return
+        from engine.cli.repl_view import queue_lines
+
         snap = self.queue.snapshot()
         state = "paused" if snap.paused else "running"
         self.out.print(f"queue ({state}, policy {snap.policy}):")
-        for rec in snap.records:
-            self.out.print(f"  done     {rec.task.brief()}  -> {rec.outcome}" + (f" ({rec.note})" if rec.note else ""))
+        for line in queue_lines(snap):
+            self.out.print("  " + line, markup=False)
         if snap.current is not None:
-            self.out.print(f"  running  {snap.current.brief()}" + (f"  [{snap.current_path}]" if snap.current_path else ""))
-        for task in snap.pending:
-            self.out.print(f"  pending  {task.brief()}")
-        if not (snap.records or snap.current or snap.pending):
-            self.out.print("  (empty)")
+            self.out.print("active: " + ("; ".join(self.active) or "-"), markup=False)
+        self.out.print(f"perception: {self.watch.line()}", markup=False)
+
+    def live(self, seconds: float) -> None:
+        """A rich live panel (queue, active states, last perception) until the queue is idle,
+        ``seconds`` of wall time pass, or Ctrl-C."""
+        import time
+
+        from rich.live import Live
+
+        from engine.cli.repl_view import panel
+
+        if self.queue is None:
+            self.out.print("no task queued yet")
+            return
+        deadline = time.monotonic() + seconds
+        try:
+            with Live(console=self.out, auto_refresh=False, transient=False) as view:
+                while time.monotonic() < deadline:
+                    snap = self.queue.snapshot()
+                    view.update(panel(snap, self.active, self.watch.line(), self.t), refresh=True)
+                    settled = self.runner.ticks >= self.enqueued_at + 2 or not self.thread.is_alive()
+                    if settled and snap.current is None and not snap.pending and not snap.inbox:
+                        break
+                    time.sleep(0.1)
+        except KeyboardInterrupt:
+            self.out.print("back to the prompt (the queue goes on)")
+
+    def drain(self, interactive: bool) -> None:
+        """At the end of input: wait for the running and pending tasks (Ctrl-C drops them, and
+        says which)."""
+        if self.queue is None:
+            return
+        snap = self.queue.snapshot()
+        left = ([snap.current] if snap.current is not None else []) + list(snap.pending)
+        if not left and not snap.inbox:
+            return
+        self.err.print(f"end of input: waiting for {len(left) or snap.inbox} task(s) to finish (Ctrl-C drops them)", markup=False)
+        try:
+            if interactive:
+                self.live(1e9)
+            else:
+                self.wait(1e9, quiet=True)
+        except KeyboardInterrupt:
+            snap = self.queue.snapshot()
+            left = ([snap.current] if snap.current is not None else []) + list(snap.pending)
+            if left:
+                self.err.print("dropped: " + ", ".join(t.brief() for t in left), markup=False)
 
     def control(self, op: str) -> None:
         if self.queue is None:
@@ -197,7 +253,7 @@ class Session:
         self.out.print({"pause": "paused: no new task starts", "resume": "resumed",
                         "cancel": "cancelling the running task", "clear": "pending tasks dropped"}[op])
 
-    def wait(self, seconds: float, until_running: bool = False) -> None:
+    def wait(self, seconds: float, until_running: bool = False, quiet: bool = False) -> None:
         """Block the prompt until the queue is idle, or until a task runs (wall time)."""
         import time
 
@@ -212,7 +268,8 @@ class Session:
                 return
             settled = self.runner.ticks >= self.enqueued_at + 2 or not self.thread.is_alive()
             if not until_running and settled and snap.current is None and not snap.pending and not snap.inbox:
-                self.out.print("queue idle")
+                if not quiet:
+                    self.out.print("queue idle")
                 return
             time.sleep(0.02)
         self.out.print(f"still busy after {seconds:g} s")
@@ -243,6 +300,11 @@ class Session:
                 self.out.print(HELP, markup=False)
             elif word == ":tasks":
                 self.show_tasks()
+            elif word == ":watch":
+                try:
+                    self.live(float(rest) if rest.strip() else 600.0)
+                except ValueError:
+                    self.out.print("usage: :watch [SECONDS]", markup=False)
             elif word in (":pause", ":resume", ":cancel", ":clear"):
                 self.control(word[1:])
             elif word == ":wait":
@@ -374,6 +436,7 @@ def run(args: argparse.Namespace) -> int:
             try:
                 line = input("homebot> " if interactive else "")
             except EOFError:
+                session.drain(interactive)
                 break
             except KeyboardInterrupt:
                 out.print("")
