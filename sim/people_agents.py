@@ -1,8 +1,8 @@
 """Simulated people who take part: they hear the robot, answer, follow, walk and take things.
 
 Each person of the world becomes a :class:`PersonAgent`. The robot's words reach them through the
-simulated speech part (``SimSpeech.listeners``); the person nearest the robot (within
-``EARSHOT`` m) replies, and the reply comes back to the robot as text through ``speech.heard()``
+simulated speech part (``SimSpeech.listeners``); the person the robot addresses (within
+``EARSHOT`` m, the one it faces before the one merely nearest) replies, and the reply comes back to the robot as text through ``speech.heard()``
 after a short delay - the robot never reads an agent. What they do:
 
 - say their name when asked ("What is your name?" -> "My name is Alex.");
@@ -88,13 +88,26 @@ class PeopleAgents:
         return p.x, p.y
 
     def nearest(self) -> str | None:
-        rx, ry = self._robot_xy()
-        best, dist = None, EARSHOT
+        """The person the robot addresses: within earshot, the one it faces (its camera's heading:
+        base yaw plus head pan) before the one merely nearest - a person lying on the bed beside
+        the one the robot drove up to answered "what is your name?" for them (eval seed 401)."""
+        pose = self.b.oracle.robot_pose()
+        rx, ry = pose.x, pose.y
+        head = getattr(self.b.robot, "head", None)
+        try:
+            gaze = pose.yaw + (float(head.pan) if head is not None else 0.0)
+        except Exception:  # noqa: BLE001 - a robot without a readable head looks along its base
+            gaze = pose.yaw
+        best, score = None, math.inf
         for n in self.agents:
             x, y, _ = self.position(n)
             d = math.hypot(x - rx, y - ry)
-            if d < dist:
-                best, dist = n, d
+            if d >= EARSHOT:
+                continue
+            off = abs(math.remainder(math.atan2(y - ry, x - rx) - gaze, 2 * math.pi))
+            s = d + 2.0 * off  # 1 rad off the gaze counts as 2 m further away
+            if s < score:
+                best, score = n, s
         return best
 
     def _move(self, name: str, x: float, y: float, yaw: float) -> None:
