@@ -83,7 +83,7 @@ class SimGripper:
 
     @property
     def grasp_detected(self) -> bool:
-        return self._squeezed() is not None
+        return self._squeezed(sides=self.hold is None) is not None
 
     def is_moving(self) -> bool:
         return self.handle is not None and not self.handle.done
@@ -98,7 +98,7 @@ class SimGripper:
     def _touching(self, links: set[int]) -> set[int]:
         return {c[2] for c in self.r.pc.getContactPoints(bodyA=self.r.body) if c[3] in links and c[2] != self.r.body}
 
-    def _squeezed(self) -> int | None:
+    def _squeezed(self, sides: bool = True) -> int | None:
         """The object both fingers touch *and* that lies between the finger pads (a card under
         the tips, touched by both, is not in the hand)."""
         common = self._touching(self.fingers[0]) & self._touching(self.fingers[1])
@@ -112,7 +112,7 @@ class SimGripper:
         for bid in sorted(common):
             c = np.array(self.r.pc.getBasePositionAndOrientation(bid)[0])
             t = float((c - pl) @ axis / max(axis @ axis, 1e-9))
-            if 0.1 < t < 0.9 and self._from_the_sides(bid, u):
+            if 0.1 < t < 0.9 and (not sides or self._from_the_sides(bid, u)):
                 return bid
         return None
 
@@ -148,7 +148,9 @@ class SimGripper:
         for name, q in targets.items():
             self.r.pc.setJointMotorControl2(self.r.body, self.r.joint_ids[name], pb.POSITION_CONTROL, targetPosition=q,
                                             force=force, maxVelocity=2.0)
-        obj = self._squeezed() if (self.closing or self.hold is not None) else None
+        # the hold engages on a squeeze from the sides and lasts while both fingers touch the object
+        # (held, a spoon turns in the fingers and its contact normals tilt: that is no release)
+        obj = self._squeezed(sides=self.hold is None) if (self.closing or self.hold is not None) else None
         if self.hold is not None and obj != self.hold[0]:
             self._release()  # contact lost: the hold ends with it
         if obj is not None and self.hold is None and self.closing and self._can_carry(obj):
