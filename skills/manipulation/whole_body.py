@@ -592,6 +592,10 @@ def free_arc(body: Body, hinge: np.ndarray, b0: Pose2D, sign: float, arc: float,
     if obstacles is None or len(obstacles) == 0:
         return arc
     radius = float(body.desc.footprint_radius) + FOOTPRINT_MARGIN + 0.02
+    # a base already standing closer than that to something (the MSR-1 at the kitchen's handle,
+    # the counter beside it) may turn as long as it gets no closer
+    d0 = float(np.min(np.hypot(*(obstacles - np.array([b0.x, b0.y])).T)))
+    radius = min(radius, d0 - 0.01)
     a = 0.0
     while a + step <= arc + 1e-9:
         p = about_hinge(hinge, b0, sign * (a + step))
