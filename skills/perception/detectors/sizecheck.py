@@ -61,6 +61,8 @@ def measure(image: RGBDImage, box: tuple[float, float, float, float], margin: fl
     A flat thing whose measured part reaches the edge of the region looked at (a box the network
     put on one end of a knife) is measured again over its whole extent."""
     m, cut = _measure(image, box, margin, max_points)
+    if m is not None and cut and m.height > FLAT:
+        return None  # what stands there reaches past the region looked at: joined to something bigger
     if m is not None and cut and m.height <= FLAT:
         x0, y0, x1, y1 = m.box
         pad = 0.5 * max(x1 - x0, y1 - y0) + 8
