@@ -302,7 +302,7 @@ class GoToPerson(_GoToPerson):
     """Drive to a metre in front of a person seen before, facing them (to talk or hand over)."""
 
 
-from skills.hri.count import CountPeopleAround as _CountPeopleAround  # noqa: E402
+from skills.hri.count import CountPeopleAround as _CountPeopleAround
 
 
 class CountPeopleAround(_CountPeopleAround):

@@ -116,7 +116,7 @@ def test_the_count_judge_counts_only_people_with_every_attribute_named() -> None
     assert not _wears(Clothing(colour="grey", type="shirt"), "white", None)
     assert _wears(Clothing(colour="grey", type="shirt"), "gray", None)
 
-    spec = lambda **k: SimpleNamespace(spec=SimpleNamespace(**{"gesture": "none", "gender": "male", "posture": "standing",  # noqa: E731
+    spec = lambda **k: SimpleNamespace(spec=SimpleNamespace(**{"gesture": "none", "gender": "male", "posture": "standing",
                                                                "clothing": Clothing(), **k}))
     people = {"A": spec(posture="sitting"), "B": spec(), "C": spec(posture="sitting", clothing=Clothing(colour="white", type="shirt"))}
     pos = {"A": (1.0, 5.0), "B": (1.5, 5.0), "C": (2.0, 5.0)}  # all in the apartment's kitchen
