@@ -3,8 +3,11 @@
 No torch at run time: ``cv2.dnn.readNetFromONNX`` loads the file shipped in the package, one
 forward pass gives the class heatmaps and the box regressions on the stride-8 grid, a 3x3 max
 filter (``cv2.dilate``) keeps the local peaks, and each peak above ``score_threshold`` becomes a
-box. One thread by default: the robot's other stages share the core, and the speed figure of
-the perception bench is per core.
+box. With a depth image and a camera pose, each place's class scores are then re-weighed by the
+size check (:mod:`.sizecheck`: the measured height and footprint against the model YAML's
+``sizes``), which tells apart what looks alike and differs in size (spoon, fork and knife). One
+thread by default: the robot's other stages share the core, and the speed figure of the
+perception bench is per core.
 """
 
 from __future__ import annotations
