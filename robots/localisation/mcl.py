@@ -327,7 +327,9 @@ class MonteCarloLocalizer:
         h, w = self._occ.shape
         ok = valid & (row >= 0) & (row < h) & (col >= 0) & (col < w)
         hit = np.zeros(px.shape, dtype=bool)
-        hit[ok] = self._occ[row[ok], col[ok]]
+        # within 1.2 cm of a surface (at least the occupied cell itself): a fine map's surfaces are
+        # one-pixel lines a ray sampled every half pixel can cross diagonally between samples
+        hit[ok] = self.distance[row[ok], col[ok]] <= max(0.5 * res, 0.012)
         return hit.any(axis=1)
 
     def refine(self, scans: list[tuple[np.ndarray, np.ndarray]], sensor_offset: tuple[float, float, float],
