@@ -534,9 +534,16 @@ class OpenFridge(ManipulationSkill):
             body.zero_ft()
             r = await track_odom(body, poses, 0.3, guard=lambda bd=body: force_n(bd) > 70.0 or not holding_something(bd))
             still = holding_something(body)
-            self.ctx.log(f"open_fridge: arc about the hinge ended ({r}), {'holding' if still else 'the hand let go'}")
+            turned = abs(normalize_angle(body.base_pose().yaw - b0.yaw))
+            self.ctx.log(f"open_fridge: arc about the hinge ended ({r}) after {math.degrees(turned):.0f} deg, "
+                         f"{'holding' if still else 'the hand let go'}")
             await body.open_hand()
             await leave(self, body, 0.2)
+            if not still and turned < math.radians(10.0) and attempt + 1 < self.params.attempts:
+                # the handle slipped out as the turn began: whatever the camera says of a leaf
+                # now (a shut door's surroundings read once as '107 deg open'), grasp again
+                self.ctx.log(f"open_fridge: attempt {attempt + 1}: the handle slipped out at the start; again")
+                continue
             ang = await look_at_leaf(self, body, frame, hinge, None)
             self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
             if sweep and ang is not None and ang > math.radians(20):
