@@ -91,7 +91,7 @@ def test_the_repl_shows_why_a_task_failed():
                                  "closed (the lidar sees it shut)\n  hint: open the door")
     rec = SimpleNamespace(succeeded=False, note="", outcome="no_valid_path", task=SimpleNamespace(brief=lambda: "navigate(to=bedroom)"))
     snap = SimpleNamespace(records=[rec], current=None)
-    s._report(SimpleNamespace(t=0.1, queue=SimpleNamespace(snapshot=lambda: snap)))
+    s._report(SimpleNamespace(t=0.1, active=(), queue=SimpleNamespace(snapshot=lambda: snap)))
     assert printed and "the door to the bedroom is closed" in printed[0] and "hint" not in printed[0]
 
 
