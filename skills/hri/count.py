@@ -20,7 +20,7 @@ from pydantic import Field
 
 from engine.skill import RUNNING, SUCCEEDED
 from skills.perception.models import Person
-from skills.perception.people_skills import FindPerson, FindPersonParams, _memory, look
+from skills.perception.people_skills import FindPerson, FindPersonParams, _memory
 
 
 class CountAroundParams(FindPersonParams):
@@ -68,17 +68,9 @@ class CountPeopleAround(FindPerson):
         self._rect = room_rect(self.ctx.world_path, self.params.room)
 
     def update(self) -> str:
-        h = self._handle
-        if h is not None and not h.done and self.ctx.clock.now() - self._t < 6.0:
-            return RUNNING
-        if self.ctx.clock.now() - self._t < self.params.settle:
+        if not self._looked() or self._turned_to_next():
             return RUNNING
         memory = _memory(self)
-        self._seen += [memory.observe(p) for p in look(self.ctx.robot, self._detector)]
-        self._i += 1
-        if self._i < len(self._headings):
-            self._point(self._headings[self._i])
-            return RUNNING
         groups = distinct(self._seen, self.params.same_within)
         if self._rect is not None:  # where the person was seen last
             x0, y0, x1, y1 = self._rect
@@ -87,8 +79,7 @@ class CountPeopleAround(FindPerson):
         # is not a second person, nor a reason to miss them)
         found = [next(p for p in g if self.params.matches(p, memory)) for g in groups
                  if any(self.params.matches(p, memory) for p in g)]
-        people = groups
         self.write("perception.people", found)
         self.write("perception.count", len(found))
-        self.outcome_msg = f"{len(found)} of {len(people)} people seen match"
+        self.outcome_msg = f"{len(found)} of {len(groups)} people seen match"
         return SUCCEEDED

@@ -275,23 +275,37 @@ class FindPerson(Skill):
             self._handle = robot.base.go_rel(0.0, 0.0, math.remainder(heading - turned, 2 * math.pi))
         self._t = self.ctx.clock.now()
 
-    def update(self) -> str:
+    def _looked(self) -> bool:
+        """One look from the current heading once the head or base has got there and settled
+        (its sightings added to ``_seen``); False while still turning or settling."""
         h = self._handle
         if h is not None and not h.done and self.ctx.clock.now() - self._t < 6.0:
-            return RUNNING
+            return False
         if self.ctx.clock.now() - self._t < self.params.settle:
-            return RUNNING
+            return False
         memory = _memory(self)
         self._seen += [memory.observe(p) for p in look(self.ctx.robot, self._detector)]
+        return True
+
+    def _turned_to_next(self) -> bool:
+        """Start turning to the next heading; False when every heading has been looked from."""
+        self._i += 1
+        if self._i < len(self._headings):
+            self._point(self._headings[self._i])
+            return True
+        return False
+
+    def update(self) -> str:
+        if not self._looked():
+            return RUNNING
+        memory = _memory(self)
         if self.params.height is None:
             found = self.params.select(self._seen, memory)
             if found:
                 self.write("perception.person", found[0])
                 self.write("perception.people", found)
                 return SUCCEEDED
-        self._i += 1
-        if self._i < len(self._headings):
-            self._point(self._headings[self._i])
+        if self._turned_to_next():
             return RUNNING
         found = self.params.select(_unique(self._seen), memory)
         self.write("perception.people", found)
