@@ -45,6 +45,7 @@ and the next line answers it ("me", "Morgan"). Errors and "not queued" go to std
   :clear           drop the pending tasks
   :wait [SECONDS]  wait until the queue has nothing left to do (for scripts)
   :wait running    wait until a task is running (for scripts)
+  :speed N|max     run N times faster than the wall clock (1 = real time), or as fast as it can
   :arena FILE      parse with another arena file from now on
   :quit            leave (Ctrl-D too)
 Tab completes rooms, locations, objects, names and categories."""
@@ -54,9 +55,31 @@ examples:
   homebot repl --backend sim                      # type "go to the kitchen" and watch it drive
   homebot repl --backend dry --arena missions/arenas/eindhoven2024.yaml
   echo "go to the kitchen" | homebot repl --backend dry
+  homebot repl --backend sim --speed 4           # four seconds of robot time per second
   homebot repl --backend sim --mcap session.mcap --live   # record it, and watch it in Foxglove"""
 
-COMMANDS = (":help", ":tasks", ":watch", ":pause", ":resume", ":cancel", ":clear", ":wait", ":arena", ":quit")
+COMMANDS = (":help", ":tasks", ":watch", ":pause", ":resume", ":cancel", ":clear", ":wait", ":speed", ":arena",
+            ":quit")
+
+
+def parse_speed(text: str) -> float | None:
+    """``N`` (a positive factor on the wall clock) or ``max`` (None: no pacing at all)."""
+    import math
+
+    word = text.strip().lower()
+    if word == "max":
+        return None
+    value = float(word)  # ValueError for anything else
+    if not math.isfinite(value) or value <= 0:
+        raise ValueError(f"speed must be a positive number or 'max', not {text!r}")
+    return value
+
+
+def _speed_arg(text: str) -> float | None:
+    try:
+        return parse_speed(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number or 'max', not {text!r}") from None
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -69,6 +92,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--world", default=None, help="world for the sim backend (default apartment)")
     parser.add_argument("--tasks", metavar="DIR", default=None,
                         help="folder of task machines <kind>.yaml (default missions/tasks)")
+    parser.add_argument("--speed", metavar="N|max", type=_speed_arg, default=1.0,
+                        help="robot time per wall-clock second: 1 real time (default), 4 four times faster, "
+                             "max as fast as the machine goes (also :speed at the prompt)")
     from engine.cli.run import add_recording_arguments
 
     add_recording_arguments(parser)  # --mcap FILE, --live [--port P], --image-hz HZ
@@ -87,7 +113,7 @@ class Session:
     """The REPL's state: the language front end, the queue and the thread that runs it."""
 
     def __init__(self, arena: str | None, backend: str, robot: str, world: str | None, out: Any,
-                 tasks: str | None = None, err: Any = None) -> None:
+                 tasks: str | None = None, err: Any = None, speed: float | None = 1.0) -> None:
         from engine.language import front_end
 
         self.tasks_dir = Path(tasks) if tasks else default_tasks_dir()
@@ -112,6 +138,8 @@ class Session:
         self.watch = PerceptionWatch()  # what perception last wrote (the runner's trace, filtered)
         self.active: list[str] = []  # the active state paths after the last tick
         self.t = 0.0
+        self.speed = speed  # robot seconds per wall second; None: unpaced (max)
+        self._pace_from: tuple[float, float, float] | None = None  # (wall, robot time, speed) pacing counts from
 
     # -- the queue ----------------------------------------------------------------------------
     def missing_machines(self, kinds: list[str]) -> list[str]:
@@ -133,7 +161,7 @@ class Session:
         self.queue = TaskQueue(task_factory(self.tasks_dir), keep_alive=True, policy="skip")
         from engine.trace import Tracer
 
-        self.runner = Runner(self.queue, backend=self.backend, realtime=True, hooks=[self._report], log=self._log,
+        self.runner = Runner(self.queue, backend=self.backend, hooks=[self._report, self._pace], log=self._log,
                              tracer=Tracer(self.watch))
         if self.record_args is not None:  # --mcap / --live: recorded from the first tick on
             from engine.cli.run import start_recording
@@ -163,6 +191,35 @@ class Session:
         if len(records) > self._reported:
             self._last_log = ""  # what is logged from now on belongs to the next task
         self._reported = len(records)
+
+    def _pace(self, info: Any) -> None:
+        """Runner hook (queue thread): keep robot time at ``speed`` times the wall clock (the
+        runner's own ``realtime`` knows only 1x). A change of speed, or falling more than half a
+        second behind (a slow tick), counts afresh from now, so the robot never bursts to catch up."""
+        import time
+
+        speed = self.speed
+        now = time.monotonic()
+        if speed is None:
+            self._pace_from = None
+            return
+        if self._pace_from is None or self._pace_from[2] != speed:
+            self._pace_from = (now, info.t, speed)
+            return
+        wall0, t0, _ = self._pace_from
+        delay = wall0 + (info.t - t0) / speed - now
+        if delay > 0:
+            time.sleep(delay)
+        elif delay < -0.5:
+            self._pace_from = (now, info.t, speed)
+
+    def set_speed(self, text: str) -> None:
+        try:
+            self.speed = parse_speed(text)
+        except ValueError:
+            self.out.print("usage: :speed N|max (N > 0; 1 is real time)", markup=False)
+            return
+        self.out.print("speed: " + ("max (unpaced)" if self.speed is None else f"{self.speed:g}x the wall clock"))
 
     def _run(self) -> None:
         try:
@@ -318,6 +375,8 @@ class Session:
                     self.out.print("usage: :wait [running] [SECONDS]", markup=False)
                     return True
                 self.wait(seconds, until_running)
+            elif word == ":speed":
+                self.set_speed(rest)
             elif word == ":arena":
                 self.switch_arena(rest.strip())
             else:
@@ -424,7 +483,8 @@ def run(args: argparse.Namespace) -> int:
 
     out = console(highlight=False, soft_wrap=True)
     err = console(sys.stderr, highlight=False, soft_wrap=True)
-    session = Session(args.arena, args.backend or _default_backend(), args.robot, args.world, out, args.tasks, err)
+    session = Session(args.arena, args.backend or _default_backend(), args.robot, args.world, out, args.tasks, err,
+                      speed=getattr(args, "speed", 1.0))
     session.record_args = args if (getattr(args, "mcap", None) or getattr(args, "live", False)) else None
     interactive = sys.stdin.isatty()
     readline = _readline_setup(session)

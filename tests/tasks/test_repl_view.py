@@ -1,5 +1,6 @@
 """The REPL shows what perception last saw, the active states and the queue (``:tasks``, ``:watch``),
-and at the end of input waits for the running task (on dry, in-process)."""
+at the end of input waits for the running task, and ``:speed`` paces the robot's clock (on dry,
+in-process)."""
 
 from __future__ import annotations
 
@@ -8,7 +9,7 @@ from pathlib import Path
 
 from rich.console import Console
 
-from engine.cli.repl import Session
+from engine.cli.repl import Session, parse_speed
 from engine.cli.repl_view import PerceptionWatch, describe_value
 
 SEEN = """\
@@ -50,6 +51,7 @@ def test_tasks_shows_what_perception_last_saw_and_the_queue(tmp_path: Path) -> N
         s.handle(":wait running 300")
         s.handle(":tasks")  # the first navigate takes 30 s: it is running, the rest queued
         s.handle(":cancel")
+        s.handle(":speed max")  # the second navigate's 30 s of robot time, unpaced
         s.handle(":wait 300")
         s.handle(":tasks")
     finally:
@@ -61,6 +63,17 @@ def test_tasks_shows_what_perception_last_saw_and_the_queue(tmp_path: Path) -> N
     assert "active: command/" in first or "active: " in first
     assert "perception: t=" in last and "it: cup at (1.00, 2.00, 0.80)" in last
     assert last.count("done     ") == 5 and "-> cancelled" in last
+    assert "speed: max (unpaced)" in out
+
+
+def test_speed_words() -> None:
+    assert parse_speed("4") == 4.0 and parse_speed("MAX") is None
+    for bad in ("0", "-2", "nan", "inf", "fast"):
+        try:
+            parse_speed(bad)
+        except ValueError:
+            continue
+        raise AssertionError(f"{bad!r} was accepted")
 
 
 def test_end_of_input_waits_for_the_running_task(tmp_path: Path) -> None:
