@@ -64,6 +64,8 @@ MORE = [
     "Please offer snacks to everybody in the kitchen",
     "Go to the kitchen, find the cola, and bring it to me please",
     "Could you please describe the person sitting at the couch to me",
+    "describe the person at the desk",  # no posture said: still a person, not the desk's objects
+    "describe the objects on the desk",
     "pour some cereal in a bowl",
 ]
 
@@ -71,6 +73,17 @@ MORE = [
 def test_people_type_golden(apartment, golden):
     golden("language/people_type.json",
            {s: apartment.understand(s).as_json() for s in list(REPL_EXAMPLES) + MORE + [f"{POLITE[0]} {BARE}"]})
+
+
+@pytest.mark.parametrize(("sentence", "kind"), [
+    ("describe the person at the desk", "describePrsAtBeac"), ("describe the person at the desk to me", "describePrsAtBeac"),
+    ("describe to me the person at the coat rack", "describePrsAtBeac"), ("describe the objects on the desk", "describeObjOnPlcmt")])
+def test_describe_a_person_without_a_posture_is_a_person(apartment, sentence, kind):
+    """It parsed (by the fallback) as describing the desk's objects: the grammar wanted a posture."""
+    u = apartment.understand(sentence)
+    assert u.method == "grammar" and [c["kind"] for c in u.clauses] == [kind], u.as_json()
+    if kind == "describePrsAtBeac":
+        assert [s["kind"] for s in u.steps][:3] == ["navigate", "find_person", "describe"]
 
 
 def test_an_object_without_a_place_is_searched_where_it_is_kept(apartment):
