@@ -1,8 +1,12 @@
 """The referee of a GPSR episode: stage the world for a command, then judge it from the truth.
 
 :func:`stage` rewrites a world's start state for a command's tasks as a referee sets up the
-arena: the object a ``find_object`` names goes on the placement (or into a room's open placement)
-the command says, the person a ``find_person`` names or describes stands by the place named, with
+arena: the object a ``find_object`` names goes on the reachable part of the placement (or of a
+room's open placement) the command says - its front strip, facing the approach pose, as a referee
+puts it where a robot could take it - and an object named without a place leaves a shut or deep
+piece (the refrigerator, a drawer, a bookshelf's shelf) for an open placement of its category; a
+command that asks to put something *on* a piece nothing can stand on reachably (the refrigerator's
+1.8 m top) is unstageable. The person a ``find_person`` names or describes stands by the place named, with
 the gesture and shirt asked for; everything else stays where the world's seed put it. A name or
 place the world cannot stage is reported (:class:`Unstageable`), not run.
 
@@ -85,21 +89,46 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
     rooms = d["floorplan"]["rooms"]
     cats = {c.get("plural"): c for c in d.get("categories", [])} | {c.get("singular"): c for c in d.get("categories", [])}
     objects = {o["name"]: o for o in d.get("objects", [])}
+    library = yaml.safe_load(lib_path.read_text()) or {}
+    reached: dict[str, list[tuple[float, float, float]]] = {}  # location -> (dx, dy, radius) staged on it
+
+    def is_open(name: str) -> bool:
+        return furn.get(name, {}).get("kind") in OPEN_KINDS and bool(locs.get(name, {}).get("placement"))
 
     def open_spot(where: str | None) -> str | None:
         if where is None:
             return None
         if where in locs:
-            if furn.get(where, {}).get("kind") in OPEN_KINDS:
+            if is_open(where):
                 return where
             where = locs[where]["room"]  # a shelf or a closed piece: an open placement of its room
         if where in rooms:
-            spots = sorted(n for n, loc in locs.items() if loc.get("room") == where and loc.get("placement")
-                           and furn.get(n, {}).get("kind") in OPEN_KINDS)
+            spots = sorted(n for n, loc in locs.items() if loc.get("room") == where and is_open(n))
             if not spots:
                 raise Unstageable(f"room {where!r} has no open placement to put an object on")
             return rng.choice(spots)
         raise Unstageable(f"the world has no place {where!r}")
+
+    def home_spot(name: str) -> str | None:
+        """Where an object named without a place is put: where the seed put it when that is open,
+        else an open placement of its category (a drink in the shut refrigerator: the side table),
+        else one of its room's."""
+        now = next((p.get("location") for p in d.get("placements", []) if p.get("object") == name), None)
+        if now is not None and is_open(now):
+            return now
+        cat = objects[name].get("category")
+        spots = sorted(n for n, loc in locs.items() if loc.get("category") == cat and is_open(n))
+        if spots:
+            return rng.choice(spots)
+        room = locs.get(now, {}).get("room") if now else None
+        spots = sorted(n for n, loc in locs.items() if is_open(n) and (room is None or loc.get("room") == room))
+        return rng.choice(spots) if spots else None
+
+    def put(name: str, spot: str) -> None:
+        """The object first on its piece (the seed's others then keep clear of it), on the reachable part."""
+        d["placements"] = [p for p in d.get("placements", []) if p.get("object") != name]
+        d["placements"].insert(0, _reachable(name, spot, furn[spot], library.get(name, {}), rng, reached.setdefault(spot, [])))
+        st.objects[name] = spot
 
     people = d.get("people", [])
     used: set[str] = set()
@@ -125,13 +154,17 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
             if name not in objects:
                 raise Unstageable(f"the world has no object {name!r}")
             where = args.get("where") if isinstance(args.get("where"), str) else None
-            if where is None and args.get("candidates"):
-                where = rng.choice(list(args["candidates"]))
-            spot = open_spot(where) if where is not None else None
-            if spot is not None:
-                d["placements"] = [p for p in d.get("placements", []) if p.get("object") != name]
-                d["placements"].append({"object": name, "location": spot})
-                st.objects[name] = spot
+            if where is None and args.get("candidates"):  # the likely places: an open one first (the search looks there)
+                cands = [str(c) for c in args["candidates"]]
+                where = rng.choice([c for c in cands if is_open(c)] or cands)
+            spot = open_spot(where) if where is not None else home_spot(name)
+            if spot is not None and name not in st.objects:
+                put(name, spot)
+        if kind == "place" and isinstance(args.get("on"), str) and not _ref(args["on"]):
+            on = args["on"]
+            if on in furn and not is_open(on) and furn[on].get("kind") not in ("sink", "trash_bin", "bookshelf"):
+                raise Unstageable(f"nothing can be put on the {on} within reach (a {furn[on].get('kind')} "
+                                  f"{furn[on].get('size', [0, 0, 0])[2]:.1f} m tall); this arena offers no placement there")
         if kind == "describe" and args.get("category") and isinstance(args.get("where"), str) and not _ref(args["where"]):
             # "the three biggest dishes on the hallway cabinet": that many of the category are put there
             c = cats.get(args["category"])
@@ -181,6 +214,50 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
                 p["clothing"] = cl
             st.people[p["name"]] = p
     return st
+
+
+FRONT = (0.10, 0.20)
+"""How far in from a placement's front edge the referee puts an object's centre (m): within the
+reach of an arm over the edge (an apple 0.5 m back on the 0.6 m deep kitchen counter, z 0.94, was
+out of every base pose's reach, eval seed 406)."""
+LATERAL = 0.30
+"""At most this far (m) either side of the piece's middle, in front of the approach pose."""
+
+
+def _reachable(name: str, spot: str, f: dict, model: dict, rng: random.Random, taken: list[tuple[float, float, float]]) -> dict:
+    """A placement of ``name`` on ``spot``'s front strip: the part of its surface nearest the
+    approach pose (``at`` in the surface frame, no jitter), clear of what the referee put there."""
+    from sim.worlds.layout import piece
+    from sim.worlds.schema import Furniture
+
+    entry: dict[str, Any] = {"object": name, "location": spot}
+    if not f.get("approach"):
+        return entry
+    try:
+        spec = piece(Furniture.model_validate(f))
+    except Exception:  # noqa: BLE001 - a piece the schema reads differently: anywhere on it, as the seed would
+        return entry
+    surf = spec.surfaces.get("top") or spec.surfaces.get(spec.default_surface)
+    if surf is None:
+        return entry
+    size = model.get("size", [0.1, 0.1, 0.1])
+    r = math.hypot(size[0], size[1]) / 2 + 0.015  # any yaw the loader draws keeps it on the board
+    c, sn = math.cos(surf.yaw), math.sin(surf.yaw)
+    ax, ay = f["approach"][0] - surf.center[0], f["approach"][1] - surf.center[1]
+    local = (c * ax + sn * ay, -sn * ax + c * ay)
+    axis = 0 if abs(local[0]) / surf.half[0] >= abs(local[1]) / surf.half[1] else 1
+    sign = 1.0 if local[axis] > 0 else -1.0
+    room_d, room_l = surf.half[axis] - r, min(surf.half[1 - axis] - r, LATERAL)
+    if room_d < 0 or room_l < 0:
+        return entry
+    for _ in range(30):
+        depth = sign * max(-room_d, surf.half[axis] - max(rng.uniform(*FRONT), r))
+        lat = rng.uniform(-room_l, room_l)
+        at = (depth, lat) if axis == 0 else (lat, depth)
+        if all(math.hypot(at[0] - ox, at[1] - oy) > r + orad for ox, oy, orad in taken):
+            taken.append((at[0], at[1], r))
+            return entry | {"at": [round(at[0], 3), round(at[1], 3)], "jitter": 0.0}
+    return entry
 
 
 SEATS = {"sitting": ("couch", "chair"), "lying": ("bed",)}
@@ -360,8 +437,31 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
     steps = [(t.kind, dict(t.args)) if hasattr(t, "kind") else (t["kind"], dict(t.get("args", {}))) for t in tasks]
     held: str | None = None
     last_answer_name: str | None = None
+    plural = {c.get("singular"): c.get("plural") for c in d.get("categories", [])} | {c.get("plural"): c.get("plural") for c in d.get("categories", [])}
+    it_category: str | None = None  # "bring me the decorations": `$it` is whichever decoration the robot found
     for i, (kind, args) in enumerate(steps):
         snap = snapshots.get(i, {})
+        if kind == "find_object" and not isinstance(args.get("object"), str) and args.get("category"):
+            it_category = plural.get(args["category"], args["category"])
+            members = [o["name"] for o in d.get("objects", []) if o.get("category") == it_category]
+            objs = snap.get("objects", {})
+            rx, ry = snap.get("robot", truth.robot())
+            near = sorted((math.hypot(o[0] - rx, o[1] - ry), m) for m in members if (o := objs.get(m)) is not None)
+            ok = bool(near) and near[0][0] <= 2.5 and i < len(outcome_by_task) and outcome_by_task[i] == "succeeded"
+            checks.append({"what": f"robot found one of the {it_category}", "expected": "task succeeded, one within 2.5 m",
+                           "observed": f"{outcome_by_task[i] if i < len(outcome_by_task) else 'not run'}, "
+                                       + (f"{near[0][1]} {near[0][0]:.2f} m" if near else "none"), "ok": ok})
+            continue
+        if kind == "pick" and args.get("object") == "$it" and it_category is not None:
+            # the member the pick moved (the one in the hand), else the one nearest the robot
+            members = [o["name"] for o in d.get("objects", []) if o.get("category") == it_category]
+            before, after = snapshots.get(i - 1, {}).get("objects", {}), snap.get("objects", {})
+            rx, ry = snap.get("robot", truth.robot())
+            moved = [(math.dist(before[m], after[m]), m) for m in members if before.get(m) and after.get(m)]
+            near = [(-math.hypot(after[m][0] - rx, after[m][1] - ry), m) for m in members if after.get(m)]
+            best = max(moved) if moved and max(moved)[0] > 0.05 else (max(near) if near else None)
+            if best is not None:
+                args = dict(args, object=best[1])
         if kind == "navigate" and isinstance(args.get("to"), str) and not _ref(args["to"]):
             to = args["to"]
             rx, ry = snap.get("robot", truth.robot())
@@ -400,7 +500,7 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
         elif kind == "give":
             name = args.get("object") if isinstance(args.get("object"), str) and not _ref(args.get("object")) else held
             to = args.get("to")
-            holder = next((a.name for a in truth.b.agents.agents.values() if a.holding == name), None)
+            holder = next((a.name for a in truth.b.agents.agents.values() if name is not None and a.holding == name), None)
             if to == "operator" or to is None:
                 o = truth.obj(name) if name else None
                 dist = math.hypot(o[0] - start[0], o[1] - start[1]) if o else float("inf")

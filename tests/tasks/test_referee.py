@@ -22,8 +22,41 @@ def tasks_of(sentence: str) -> list:
 def test_the_named_object_goes_where_the_command_says() -> None:
     st = stage(WORLD, tasks_of("Go to the kitchen then find a cola and get it and bring it to me"), seed=1)
     assert st.objects["cola"] in ("kitchen table", "kitchen counter")  # the open placements of the kitchen
-    assert {"object": "cola", "location": st.objects["cola"]} in st.data["placements"]
-    assert sum(p["object"] == "cola" for p in st.data["placements"]) == 1
+    assert [p["location"] for p in st.data["placements"] if p["object"] == "cola"] == [st.objects["cola"]]
+
+
+@pytest.mark.parametrize(("sentence", "name", "spots"), [
+    ("Navigate to the kitchen counter then look for an apple and grasp it and bring it to me", "apple", {"kitchen counter"}),
+    ("Give me an orange from the refrigerator", "orange", {"kitchen table", "kitchen counter"}),  # shut: the room's open placements
+    ("Bring me a cola", "cola", {"side table"}),               # in the refrigerator by the seed: the open drinks placement
+    ("Bring me the decorations", None, {"bedside table"}),     # the candidates' open one (the bookshelf is deep)
+])
+def test_the_named_object_is_put_on_the_reachable_part_of_an_open_placement(sentence: str, name: str | None, spots: set) -> None:
+    """Eval seed 406: an apple staged 0.5 m back on the 0.6 m deep counter (z 0.94) was out of every
+    base pose's reach; an orange 'from the refrigerator' would be behind its shut door."""
+    import math
+    import tempfile
+    from pathlib import Path
+
+    from sim.worlds.loader import load_world
+
+    for seed in range(2):
+        st = stage(WORLD, tasks_of(sentence), seed=seed)
+        ((obj, spot),) = st.objects.items()
+        assert (name is None or obj == name) and spot in spots
+        f = next(f for f in st.data["furniture"] if f["name"] == spot)
+        with tempfile.TemporaryDirectory() as tmp:
+            world = load_world(st.write(Path(tmp)), seed=seed)
+        o = next(o for o in world.objects if o.name == obj)
+        half = f["size"][0] / 2  # the piece's front faces its yaw
+        yaw = math.radians(f["pose"][2])
+        along = (o.x - f["pose"][0]) * math.cos(yaw) + (o.y - f["pose"][1]) * math.sin(yaw)
+        assert half - 0.25 <= along <= half, f"{obj} {half - along:.2f} m in from the {spot}'s front edge"
+
+
+def test_nothing_is_put_on_the_refrigerators_top() -> None:
+    with pytest.raises(Unstageable, match="refrigerator"):
+        stage(WORLD, tasks_of("Please grasp the cola from the bed, place it on the refrigerator"), seed=0)
 
 
 def test_the_named_person_stands_by_the_named_place() -> None:
