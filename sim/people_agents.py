@@ -146,11 +146,19 @@ class PeopleAgents:
             a.mode = "guided"
         elif "follow you" in low:
             m = re.search(r"to the ([a-z ]+?)[.!]?$", low)
-            room = m.group(1) if m and m.group(1) in self.b.spec.geometry.floorplan.rooms else None
+            said = m.group(1) if m else None
+            room = said if said in self.b.spec.geometry.floorplan.rooms else None
+            place = next((f for f in self.b.spec.geometry.furniture if f.name == said and f.approach is not None), None)
+            if room is None and place is not None:  # "walk to the entrance": its room, then by the place
+                room = place.room
             if room is None:  # "please walk ahead": they go where they were going, a room next to theirs
                 room = self._next_room(name)
             if room is not None:
                 a.route = self.route_to(name, room)
+                if place is not None and a.route:
+                    # stop 0.8 m behind the place's approach pose (away from the piece): the robot can still stand on it
+                    ax, ay, ayaw = place.approach
+                    a.route[-1] = (ax - 0.8 * math.cos(math.radians(ayaw)), ay - 0.8 * math.sin(math.radians(ayaw)))
                 a.mode = "walking"
                 a.walked_to = room
         elif "take it" in low or "here is" in low:

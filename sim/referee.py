@@ -532,7 +532,12 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
         elif kind == "follow":
             to = args.get("to")
             rx, ry = truth.robot()
-            if to is not None:
+            if to is not None and to not in d["floorplan"]["rooms"]:  # "follow them to the entrance": a place, not a room
+                xy = _place_xy(d, to)
+                dist = math.hypot(rx - xy[0], ry - xy[1]) if xy else float("inf")
+                checks.append({"what": f"robot followed to the {to}", "expected": "<= 2.5 m", "observed": f"{dist:.2f} m",
+                               "ok": dist <= 2.5})
+            elif to is not None:
                 checks.append({"what": f"robot followed to the {to}", "expected": to, "observed": _room_of(d, rx, ry),
                                "ok": _room_of(d, rx, ry) == to})
             else:  # "follow them": they walked on to a room of their choosing; the robot is with them there

@@ -3,7 +3,9 @@
 # to walk and follows them with follow_person: the head keeps them in view while the base drives
 # behind them (per-body-part concurrency inside the skill). When the person is lost the robot says
 # so, looks around for them and follows again; when they stay lost it goes on to the place named
-# (if any) and reports aloud.
+# (if any) and reports aloud. When the person stops at the place named, the robot steps in after
+# them: 1 m behind a person who stopped just past a doorway is still the room before (eval seed
+# 400: "follow Morgan from the desk to the hallway" ended in the office).
 version: 1
 name: follow
 description: Follow a person to a place, keeping them in view; say so when they are lost.
@@ -37,7 +39,7 @@ states:
     transitions: {else: track}
   track:
     skill: follow_person
-    transitions: {succeeded: arrived, lost: lost, not_found: report}
+    transitions: {succeeded: into_place, lost: lost, not_found: report}
   lost:                              # recovery: say so, look around, follow again
     skill: say
     params: {text: "I lost sight of ${name}. Please wait for me."}
@@ -48,7 +50,7 @@ states:
     transitions: {succeeded: track_again, not_found: catch_up_or_report}
   track_again:
     skill: follow_person
-    transitions: {succeeded: arrived, else: catch_up_or_report}
+    transitions: {succeeded: into_place, else: catch_up_or_report}
   catch_up_or_report:
     skill: check
     params: {condition: "$to != null"}
@@ -61,6 +63,14 @@ states:
     skill: say
     params: {text: "I lost ${name}; I went on to the ${to}."}
     transitions: {else: succeeded}
+  into_place:
+    skill: check
+    params: {condition: "$to != null"}
+    transitions: {succeeded: step_in, failed: arrived}
+  step_in:                           # into the room (or to the place) the person walked to
+    skill: navigate
+    params: {to: $to}
+    transitions: {else: arrived}
   arrived:
     skill: say
     params: {text: "I followed you, ${name}."}

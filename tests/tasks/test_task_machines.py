@@ -107,3 +107,13 @@ def test_pick_grasps_what_was_found_before_when_it_is_not_in_view_again() -> Non
     assert not run.entered("pick_seen/t1/pick/search_elsewhere")
     nothing = run_mission(DATA / "pick_seen.yaml", stubs={"find_object": "not_found@1", "pick": "succeeded@2"})
     assert nothing.outcome == "failed" and nothing.entered("pick_seen/t1/pick/search_elsewhere")
+
+
+def test_follow_steps_into_the_place_the_person_walked_to() -> None:
+    """Eval seed 400: Morgan stopped just past the office doorway; 1 m behind, the robot was still
+    in the office when follow_person ended ("robot followed to the hallway": office)."""
+    run = run_mission(DATA / "follow_to.yaml", stubs={"find_person": "succeeded@1", "follow_person": "succeeded@3",
+                                                     "navigate": "succeeded@2"})
+    assert run.outcome == "succeeded"
+    assert run.entered("follow_to/t1/follow/step_in")
+    assert "say: I followed you, Morgan." in run.logs()

@@ -1,0 +1,45 @@
+"""A person told "I will follow you ... walk to the entrance" walks to that place, not to a room
+picked at random (no physics: the agents' route planning on the apartment's floor plan)."""
+
+from __future__ import annotations
+
+import math
+from types import SimpleNamespace
+
+import pytest
+
+from sim.people_agents import PeopleAgents, PersonAgent
+from sim.worlds.loader import load_world
+
+
+@pytest.fixture(scope="module")
+def world():  # type: ignore[no-untyped-def]
+    return load_world("apartment")
+
+
+def _agents(world, at: tuple[float, float]) -> PeopleAgents:  # type: ignore[no-untyped-def]
+    a = object.__new__(PeopleAgents)  # the route logic only: no simulator, the person at ``at``
+    a.b = SimpleNamespace(spec=world, time=0.0, robot=SimpleNamespace(speech=SimpleNamespace(hear=lambda *_: None)))
+    a.agents = {"Morgan": PersonAgent("Morgan", wants="cola", question="?")}
+    a._rng = __import__("random").Random(0)
+    a.nearest = lambda: "Morgan"  # type: ignore[method-assign]
+    a.position = lambda _n: (at[0], at[1], 0.0)  # type: ignore[method-assign]
+    return a
+
+
+@pytest.mark.parametrize(("said", "room", "place"), [
+    ("Please walk to the entrance.", "hallway", "entrance"),     # a place: its room, and by it
+    ("Please walk to the hallway.", "hallway", None),            # a room: its middle
+])
+def test_a_person_walks_to_the_place_or_room_said(world, said: str, room: str, place: str | None) -> None:  # type: ignore[no-untyped-def]
+    a = _agents(world, (1.3, 3.0))  # in the office, by the desk
+    a.hear(0.0, f"I will follow you, Morgan. {said}")
+    m = a.agents["Morgan"]
+    assert m.mode == "walking" and m.walked_to == room
+    assert m.route[0] == (3.5, 2.5)  # through the office doorway
+    end = m.route[-1]
+    assert a.room_of(*end) == room
+    if place is not None:
+        f = next(f for f in world.geometry.furniture if f.name == place)
+        ax, ay, _ = f.approach
+        assert 0.7 < math.hypot(end[0] - ax, end[1] - ay) < 0.9  # beside its approach pose, which stays free
