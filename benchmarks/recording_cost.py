@@ -13,19 +13,37 @@ context exists; its fork time is added to every recorded run).
 
 Each pair is judged from the world's truth: the recorded run must end with the robot where the
 plain run left it (``backend.oracle``) after the same simulated time, i.e. recording changed
-nothing the robot did. Printed per mission: the wall-time overhead of the sums (the target,
-issue 12: <= 10 %) with the spread of the pairs (min / median / max), and the CPU seconds of
-the main process (its threads included) and of the render worker (its own process; its start,
-i.e. loading its renderer and building its copy of the world, shown apart, and its cost per
-image by phase), and the recorder's own CPU in the main process timed directly (its tick hook,
-attach, close, the worker's pipe threads) with the wait for the last frames. On a loaded
-machine wall time tracks total CPU; with a core free for the worker, the worker runs beside the
-mission and the wall overhead is the recorder's own share plus that wait.
+nothing the robot did.
 
 Missions: ``smoke`` (missions/smoke.yaml, about 12 s simulated, the issue's example) and ``tour2``
 (the first two legs of missions/tour.yaml: open the bedroom door, drive to the desk, then to
 the hallway cabinet; navigation with the localiser, about 42 s simulated).
 
+What it prints:
+
+* ``render workers: forked from a zygote (its fork took N ms ...)``: how recorded runs get their
+  worker (as ``homebot run --mcap``); the zygote's fork time is added to every recorded run.
+* One line per pair: ``wall PLAIN -> RECORDED s (+X %)`` with its parts (``build`` the backend,
+  ``ticks`` the mission, ``waiting for the last frames`` in the recorder's close: the frames
+  requested but not yet rendered when the mission ended; the worker's own exit is not waited
+  for), ``CPU main`` of this process (all its threads) plain -> recorded and, of it, ``the
+  recorder's own`` (timed directly with thread CPU clocks), the ``render worker``'s CPU seconds
+  (its own process) and how much of it was its start, the simulated time, the images and file
+  size, and whether the recorded run ended where the plain one did (from the world's truth).
+* Under it, the worker's CPU per image by phase (``pose`` its copy of the world, ``render``,
+  ``noise``, ``encode``), per scan it cast, how many scans were the robot's own (the
+  localiser's, logged as taken: no cast), and its start: ``renderer`` (loading EGL, done while
+  the backend is built) and ``world`` (building its copy).
+* ``== MISSION``: the overhead of the summed wall times against the target (<= 10 %) and the
+  spread of the pairs (min / median / max); ``CPU seconds``: main plain and recorded, plus the
+  worker, as a total CPU overhead; the recorder's own CPU and the wait for the last frames as
+  shares of the plain runs' CPU and wall. On an idle 2-core machine the worker has a core to
+  itself and these two shares are the wall overhead; on a loaded one the worker's CPU competes
+  with the mission and the wall overhead tends towards the total CPU overhead.
+* Last line: each mission's wall and CPU overhead. Exit status 1 if any recorded run changed
+  what the robot did.
+
+  homebot bench recording_cost --seeds 0-1 --repeats 2        # the figures reported for issue 12
   homebot bench recording_cost --seeds 0-1
   homebot bench recording_cost --seeds 0-0 --repeats 3 --missions smoke
   homebot bench recording_cost --seeds 0-0 --missions tour2 --image-hz 2
@@ -116,8 +134,10 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
     backend.close()
     wall, cpu = time.perf_counter() - t0 + (fork_s if mcap is not None else 0.0), time.process_time() - c0
     counts = dict(rec.counts) if rec is not None else {}
-    workers = [getattr(c, "worker", None) for c in (rec.collectors if rec is not None else [])]
-    workers = [w for w in workers if w is not None]
+    sensors = [c for c in (rec.collectors if rec is not None else []) if getattr(c, "worker", None) is not None]
+    workers = [c.worker for c in sensors]
+    for w in workers:  # its figures come once it has ended (the run does not wait for that)
+        w.wait_closed()
     return {"wall": wall, "build": built - t0, "run": ran - built, "close": closed - ran, "cpu": cpu, "worker_cpu": sum(w.cpu or 0.0 for w in workers),
             "worker_start": sum(w.startup_cpu or 0.0 for w in workers),
             "own": own + sum(sum(w.thread_cpu.values()) for w in workers),
@@ -125,6 +145,7 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
                                                                               "images", "scans", "start_renderer",
                                                                               "start_world")},
             "started": ",".join(str(w.started) for w in workers) or "-",
+            "own_scans": sum(c.own_scans for c in sensors),
             "errors": [w.error for w in workers if w.error], "sim": result.time, "ok": result.succeeded,
             "pose": (p.x, p.y, p.yaw), "counts": counts}
 
@@ -166,7 +187,7 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
                 print(f"   render worker per image: pose {1e3 * ph['pose'] / ph['images']:.1f} ms (all captures), "
                       f"render {1e3 * ph['render'] / ph['images']:.1f}, noise {1e3 * ph['noise'] / ph['images']:.1f}, "
                       f"encode {1e3 * ph['encode'] / ph['images']:.1f}; per scan {1e3 * ph['scan'] / max(1, ph['scans']):.1f} ms "
-                      f"({ph['scans']} scans cast); its start: renderer {ph['start_renderer']:.2f} s CPU (before the "
+                      f"({ph['scans']} scans cast, {rec['own_scans']} the robot's own); its start: renderer {ph['start_renderer']:.2f} s CPU (before the "
                       f"setup came), world {ph['start_world']:.2f} s", flush=True)
     plain_wall = sum(p["wall"] for p, _ in pairs)
     rec_wall = sum(r["wall"] for _, r in pairs)

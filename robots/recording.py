@@ -23,6 +23,20 @@ MAP_PERIOD = 5.0
 """Seconds between repeats of the map, so a live viewer that joins late still gets it."""
 
 
+_FM: Any = None
+
+
+def fm() -> Any:
+    """``foxglove.messages``, imported once: the per-message functions below run hundreds of
+    times a run, and a ``from ... import`` in each costs more than the attribute reads."""
+    global _FM
+    if _FM is None:
+        import foxglove.messages
+
+        _FM = foxglove.messages
+    return _FM
+
+
 def collectors(backend: Any) -> list[Any]:
     """The robot's collector, or none for a backend without a robot (dry)."""
     robot = getattr(backend, "robot", None)
@@ -71,8 +85,7 @@ def encode_rgbd(rgb: np.ndarray, depth: np.ndarray) -> tuple[bytes, bytes]:
 def calibration(rec: Any, t: float, frame_id: str, K: Any) -> Any:
     """The camera's pinhole model as foxglove.CameraCalibration (ROS's CameraInfo): Foxglove's
     Image panel projects 3-D markers with it and the 3-D panel draws the camera's frustum."""
-    from foxglove.messages import CameraCalibration
-
+    CameraCalibration = fm().CameraCalibration
     k = [float(K.fx), 0.0, float(K.cx), 0.0, float(K.fy), float(K.cy), 0.0, 0.0, 1.0]
     return CameraCalibration(timestamp=rec.timestamp(t), frame_id=frame_id, width=int(K.width), height=int(K.height),
                              distortion_model="plumb_bob", D=[0.0] * 5, K=k,
@@ -83,8 +96,7 @@ def calibration(rec: Any, t: float, frame_id: str, K: Any) -> Any:
 def log_images(rec: Any, t: float, frame_id: str, K: Any, jpeg: bytes, png: bytes) -> None:
     """One capture at simulated time ``t``: ``/camera/color`` (JPEG), ``/camera/depth`` (PNG, mm)
     and ``/camera/calibration`` beside them, all stamped ``t``."""
-    from foxglove.messages import CompressedImage
-
+    CompressedImage = fm().CompressedImage
     if jpeg:
         rec.log("/camera/color", "CompressedImage",
                 CompressedImage(timestamp=rec.timestamp(t), frame_id=frame_id, data=jpeg, format="jpeg"), t)
@@ -97,8 +109,8 @@ def log_images(rec: Any, t: float, frame_id: str, K: Any, jpeg: bytes, png: byte
 
 def log_scan(rec: Any, t: float, frame_id: str, angle_min: float, angle_max: float, ranges: np.ndarray) -> None:
     """A laser scan on ``/scan`` at simulated time ``t`` (0 where a beam had no return)."""
-    from foxglove.messages import LaserScan, Pose, Vector3
-
+    m = fm()
+    LaserScan, Pose, Vector3 = m.LaserScan, m.Pose, m.Vector3
     r = np.where(np.isfinite(ranges), ranges, 0.0).astype(float).tolist()
     rec.log("/scan", "LaserScan", LaserScan(
         timestamp=rec.timestamp(t), frame_id=frame_id,
@@ -122,9 +134,7 @@ def log_robot_description(rec: Any, description: Any) -> None:
 
 
 def _q(x: float, y: float, z: float, w: float) -> Any:
-    from foxglove.messages import Quaternion
-
-    return Quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
+    return fm().Quaternion(x=float(x), y=float(y), z=float(z), w=float(w))
 
 
 def _yaw_quat(yaw: float) -> Any:
@@ -132,8 +142,8 @@ def _yaw_quat(yaw: float) -> Any:
 
 
 def _frame(rec: Any, parent: str, child: str, p: Any, q: Any, stamp: Any = None) -> Any:
-    from foxglove.messages import FrameTransform, Vector3
-
+    m = fm()
+    FrameTransform, Vector3 = m.FrameTransform, m.Vector3
     return FrameTransform(timestamp=rec.timestamp() if stamp is None else stamp, parent_frame_id=parent,
                           child_frame_id=child, translation=Vector3(x=float(p[0]), y=float(p[1]), z=float(p[2])),
                           rotation=_q(*q))
@@ -265,8 +275,8 @@ class RobotCollector:
         return q
 
     def _tf(self, rec: Any) -> None:
-        from foxglove.messages import FrameTransform, FrameTransforms, Vector3
-
+        m = fm()
+        FrameTransform, FrameTransforms, Vector3 = m.FrameTransform, m.FrameTransforms, m.Vector3
         base = self.robot.base
         est = base.pose  # the localiser's estimate (its status would also weigh every particle)
         odo = base.odometry

@@ -88,6 +88,9 @@ class SensorCollector:
         self.worker: Any = None
         self._next_image = 0.0
         self._next_scan = 0.0
+        self._own_taken = -1.0
+        self.own_scans = 0
+        """Scans logged as the robot's own (the rest were cast by the worker)."""
         self._fallback: Any = None
 
     def start(self, rec: Any) -> None:
@@ -118,15 +121,22 @@ class SensorCollector:
         self._log(rec, self.worker.ready())
 
     def _own_scan(self, rec: Any, t: float) -> bool:
-        """Log the scan the robot itself took this tick (its localiser's), if it took one: what it
-        saw, and no ray cast for the worker."""
-        last = getattr(self.lidar, "_last", None)  # BelievedLidar keeps this tick's scan
-        if last is None or self.backend.time - last[0] > 0.5 / TF_HZ:
+        """Log the scan the robot itself took since the last scan slot (its localiser's), if it
+        took one, stamped when it was taken: what it saw, and no ray cast for the worker (6-8 ms
+        of its CPU each). The localiser scans when it has moved far enough, while it refines at
+        rest and at its consistency checks, so while the robot drives most slots have one."""
+        last = getattr(self.lidar, "_last", None)  # BelievedLidar keeps the last tick's scan
+        if last is None or last[0] <= self._own_taken:
+            return False
+        age = self.backend.time - last[0]
+        if age > 1.0 / TF_HZ - 1e-6:  # taken before the previous slot: not this slot's
             return False
         from robots.recording import log_scan
 
+        self._own_taken = last[0]
         s = last[1]
-        log_scan(rec, t, s.frame_id or self.lidar.frame_id, s.angle_min, s.angle_max, s.ranges)
+        log_scan(rec, t - age, s.frame_id or self.lidar.frame_id, s.angle_min, s.angle_max, s.ranges)
+        self.own_scans += 1
         return True
 
     def _in_process(self, rec: Any, image: bool, scan: bool) -> None:
@@ -170,13 +180,10 @@ class TruthCollector:
         if t + 1e-9 < self._next:
             return
         self._next = t + 1.0 / TF_HZ
-        from foxglove.messages import (
-            FrameTransform,
-            FrameTransforms,
-            Quaternion,
-            Vector3,
-        )
+        from robots.recording import fm
 
+        m = fm()
+        FrameTransform, FrameTransforms, Quaternion, Vector3 = m.FrameTransform, m.FrameTransforms, m.Quaternion, m.Vector3
         p = self.oracle.robot_pose()
         tf = FrameTransform(timestamp=rec.timestamp(), parent_frame_id="map", child_frame_id="truth/base_footprint",
                             translation=Vector3(x=float(p.x), y=float(p.y), z=0.0),

@@ -92,6 +92,31 @@ def pose_copy(pc: Any, bodies: list[tuple[Any, Any, list[float]]]) -> None:
             pc.resetJointState(bid, j, v)
 
 
+def frame_ref(robot: Any, name: str) -> tuple[int, np.ndarray | None] | None:
+    """Where a robot frame (a sensor's mount) sits: (its link's index, the fixed offset from that
+    link when the frame was merged into it, else None), as :meth:`sim.robot.Body.frame_pose`
+    reads it; None when it is not on a link (the worker is then sent the pose)."""
+    try:
+        if name in robot.link_ids:
+            return int(robot.link_ids[name]), None
+        parent, T = robot.description.fixed_transform(name)
+        return int(robot.link_ids[parent]), np.asarray(T, dtype=float)
+    except (AttributeError, KeyError, TypeError, ValueError):
+        return None
+
+
+def sensor_pose(pc: Any, body: int, ref: tuple[int, np.ndarray | None]) -> np.ndarray:
+    """A sensor's true 4x4 pose in a posed copy of the world, from its :func:`frame_ref`: the
+    same forward kinematics from the same base pose and joint positions as in the simulation
+    (so the same floats), computed in the worker instead of the run's process."""
+    from sim.parts.body import pose_matrix
+
+    link, offset = ref
+    s = pc.getLinkState(body, link, computeForwardKinematics=True)
+    T = pose_matrix(s[4], s[5])
+    return T if offset is None else T @ offset
+
+
 def build_copy(world: Any, people: bool, urdf: str, egl: bool) -> tuple[Any, int]:
     """A new PyBullet DIRECT client holding a copy of a sim backend's world, built in the calling
     thread (its GL context works there): the renderer first, then the world, then the robot, as
@@ -113,13 +138,20 @@ def build_copy(world: Any, people: bool, urdf: str, egl: bool) -> tuple[Any, int
 
 def renderer_client(egl: bool) -> tuple[Any, int, str]:
     """A new PyBullet DIRECT client with the camera renderer loaded (EGL preferred) and, for EGL,
-    its first frame drawn (the driver compiles its shaders then): the part of a copy's start that
-    does not need the world, done by a forked worker while the run's backend is still being built.
-    Returns (client, renderer flag, renderer name)."""
+    a first 16x16 frame drawn the way :func:`sim.sensors.render` draws (the driver compiles that
+    pass's shaders then): the part of a copy's start that does not need the world, done by a
+    forked worker while the run's backend is still being built. Returns (client, renderer flag,
+    renderer name).
+
+    The first frame takes :func:`sim.sensors.render`'s single projective-texture pass: drawn the
+    plugin's default way it also fills the 4096x4096 shadow map, 0.2-0.3 CPU-s on llvmpipe for a
+    frame nobody sees (measured: 0.27 s against 0.005 s). Loading the plugin itself (EGL and
+    llvmpipe's start, about 0.4 CPU-s) is what remains; it does not survive a fork (a worker forked
+    from a process whose EGL is loaded reads back black frames), so each worker pays it."""
     import pybullet as pb
     from pybullet_utils.bullet_client import BulletClient
 
-    from sim.sensors import load_renderer
+    from sim.sensors import _without_shadow_pass, load_renderer
     from sim.world import quiet_stdout
 
     with quiet_stdout():
@@ -128,7 +160,9 @@ def renderer_client(egl: bool) -> tuple[Any, int, str]:
         if name == "egl":
             view = pb.computeViewMatrix((0, 0, 1), (1, 0, 1), (0, 0, 1))
             proj = pb.computeProjectionMatrixFOV(60, 1.0, 0.1, 10)
-            pc.getCameraImage(16, 16, view, proj, renderer=renderer, flags=pb.ER_NO_SEGMENTATION_MASK)
+            pc.getCameraImage(16, 16, view, proj, renderer=renderer,
+                              flags=pb.ER_NO_SEGMENTATION_MASK | pb.ER_USE_PROJECTIVE_TEXTURE,
+                              **_without_shadow_pass(view, proj))
     return pc, renderer, name
 
 
@@ -204,6 +238,8 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
             image = ranges = None
             if cam is not None:
                 frame_id, T, state = cam
+                if T is None:  # posed here, from the copy's joints (the run's process skips it)
+                    T = sensor_pose(pc, setup["body"], setup["camera_ref"])
                 rgb, depth, _ = render(pc, T, K, near, far, renderer)
                 c = spent("render", c)
                 if state is not None:  # the camera's own noise stream, as it stood at the capture
@@ -218,6 +254,8 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
                 cost["images"] += 1
             if scan is not None and lidar is not None:
                 frame_id, T, state = scan
+                if T is None:
+                    T = sensor_pose(pc, setup["body"], setup["lidar_ref"])
                 r = ray_ranges(pc, T, lidar["dirs"], lidar["range_min"], lidar["reach"])
                 if lidar["noise"] is not None:
                     if state is not None:
@@ -273,7 +311,11 @@ class RenderWorker:
                  "urdf": str(backend.robot.description.urdf()), "K": self.intrinsics, "fx": raw.intrinsics.fx,
                  "near": mount.near,
                  "far": mount.far, "depth_range": tuple(mount.depth_range),
-                 "depth_noise": raw._depth_noise, "rgb_noise": raw._rgb_noise, "lidar": lid}
+                 "depth_noise": raw._depth_noise, "rgb_noise": raw._rgb_noise, "lidar": lid,
+                 "body": int(backend.robot.body), "camera_ref": frame_ref(backend.robot, mount.link),
+                 "lidar_ref": frame_ref(backend.robot, self.lidar._mount.link) if self.lidar is not None else None}
+        self._posed_there = (setup["camera_ref"] is not None, setup["lidar_ref"] is not None)
+        """Whether the worker poses the camera / the lidar itself (else :meth:`request` sends it)."""
         self.bodies = backend.pc.getNumBodies()
         self.renderer_name = backend.renderer_name
         self.egl = bool(setup["egl"])
@@ -373,6 +415,8 @@ class RenderWorker:
             elif kind == "closed":
                 cpu, self.phases = value
                 self.cpu = float(cpu)
+                with contextlib.suppress(OSError):
+                    self._res.close()
                 return
 
     def request(self, t: float, image: bool = True, scan: bool = False) -> None:
@@ -384,10 +428,12 @@ class RenderWorker:
         if self._closed or self.error is not None or not (image or (scan and self.lidar is not None)):
             return
         cam = las = None
+        cam_there, lidar_there = self._posed_there
         if image:
-            cam = (self.frame_id, self.camera.pose(), _stream_state(self.camera))
+            cam = (self.frame_id, None if cam_there else self.camera.pose(), _stream_state(self.camera))
         if scan and self.lidar is not None:
-            las = (self.lidar.frame_id, self.robot.frame_pose(self.lidar._mount.link), _stream_state(self.lidar))
+            las = (self.lidar.frame_id, None if lidar_there else self.robot.frame_pose(self.lidar._mount.link),
+                   _stream_state(self.lidar))
         with self._done:
             self.pending += 1
         self._out.put((t, snapshot(self.pc), cam, las))
@@ -422,8 +468,15 @@ class RenderWorker:
             except queue.Empty:
                 return out
 
-    def close(self, timeout: float = 120.0) -> list[Frame]:
-        """Wait for the frames still being rendered, stop the worker; the frames not yet handed out."""
+    def close(self, timeout: float = 120.0, wait_exit: bool = False) -> list[Frame]:
+        """Wait for the frames still being rendered, tell the worker to stop; the frames not yet
+        handed out.
+
+        The worker's own ending (disconnecting its copy of the world, EGL's teardown, then its
+        CPU figures) is not waited for: nothing of the recording depends on it, and a run would
+        spend it idle. A background thread takes the figures (:attr:`cpu`, :attr:`phases`) when
+        they come and makes sure the process ends (:meth:`wait_closed` waits for that;
+        ``wait_exit=True`` does it here)."""
         if not self._closed:
             self._closed = True
             with self._done:
@@ -440,14 +493,29 @@ class RenderWorker:
                     if end is not None:
                         end.close()
             else:
-                self._receiver.join(timeout=10.0)
-                self.proc.join(timeout=10.0)
-                if self.proc.is_alive():
-                    self.proc.terminate()
-                    self.proc.join(timeout=5.0)
-                self._req.close()
-                self._res.close()
+                self._reaper = threading.Thread(target=self._reap, name="homebot-render-reap", daemon=True)
+                self._reaper.start()
+        if wait_exit:
+            self.wait_closed()
         return self.ready()
+
+    def _reap(self) -> None:
+        """After :meth:`close`: the worker's figures, then its end (terminated if it hangs)."""
+        self._receiver.join(timeout=10.0)
+        self.proc.join(timeout=10.0)
+        if self.proc.is_alive():
+            self.proc.terminate()
+            self.proc.join(timeout=5.0)
+        with contextlib.suppress(OSError):
+            self._req.close()
+        with contextlib.suppress(OSError):
+            self._res.close()
+
+    def wait_closed(self, timeout: float = 30.0) -> None:
+        """After :meth:`close`: wait until the worker has sent its CPU figures and ended."""
+        reaper = getattr(self, "_reaper", None)
+        if reaper is not None:
+            reaper.join(timeout=timeout)
 
 
 # -- the zygote ------------------------------------------------------------------------------

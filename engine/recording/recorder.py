@@ -45,7 +45,7 @@ def _foxglove() -> Any:
 
 def ns(t: float) -> int:
     """Simulated seconds as the nanoseconds foxglove stamps messages with."""
-    return int(round(t * 1e9))
+    return round(t * 1e9)
 
 
 class Recorder:
@@ -64,6 +64,9 @@ class Recorder:
                  image_scale: float = DEFAULT_IMAGE_SCALE) -> None:
         fg = _foxglove()
         self.fg = fg
+        from foxglove.messages import Timestamp
+
+        self._Timestamp = Timestamp  # one import, not one per message
         self.ctx = fg.Context()
         self.image_hz = float(image_hz)
         self.image_scale = float(image_scale)
@@ -142,10 +145,8 @@ class Recorder:
         self.last[topic] = stamp
 
     def timestamp(self, t: float | None = None) -> Any:
-        from foxglove.messages import Timestamp
-
         v = ns(self.t if t is None else t)
-        return Timestamp(v // 1_000_000_000, v % 1_000_000_000)
+        return self._Timestamp(v // 1_000_000_000, v % 1_000_000_000)
 
     # -- what the engine knows ------------------------------------------------------------
     def tick(self, info: Any) -> None:

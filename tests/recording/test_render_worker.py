@@ -28,7 +28,8 @@ def test_worker_sees_what_the_sensors_see_and_changes_nothing() -> None:
         rng_before = cam.raw._rng.bit_generator.state
         worker.request(b.time, image=True, scan=True)
         assert cam.raw._rng.bit_generator.state == rng_before  # the noise stream is read, not drawn from
-        (frame,) = worker.close()
+        (frame,) = worker.close()  # the frames; the worker ends on its own
+        worker.wait_closed()  # then its CPU figures
         assert worker.error is None and worker.cpu is not None and worker.cpu > 0
         # the robot's own capture now draws the noise the worker reproduced
         img = cam.raw.capture()
