@@ -7,7 +7,10 @@ whole room). This skill turns the head (HSR) or the base (MSR-1) through ``views
 person when the appearance memory gave them one track id or they stand within ``same_within`` m.
 With ``room`` set, only people whose position lies in that room's rectangle of the world file
 (a semantic annotation, like a location's approach pose) count, so someone seen through a
-doorway is not counted. Nothing here reads the simulator.
+doorway is not counted. A person seen only from afar, or at the edge of a view, who does not match
+gets a second look straight at them (the head aimed at their chest; the MSR-1 turns its base): 3 m
+away a raised arm is a few pixels wide, and from the 8 headings a waving man read "none" where one
+look aimed at him read "waving" (eval, count of waving persons). Nothing here reads the simulator.
 """
 
 from __future__ import annotations
@@ -18,14 +21,15 @@ from typing import Any
 
 from pydantic import Field
 
-from engine.skill import RUNNING, SUCCEEDED
+from engine.skill import HALTED, RUNNING, SUCCEEDED
 from skills.perception.models import Person
-from skills.perception.people_skills import FindPerson, FindPersonParams, _memory
+from skills.perception.people_skills import FindPerson, FindPersonParams, _memory, look
 
 
 class CountAroundParams(FindPersonParams):
     room: str | None = Field(None, description="count only people standing in this room of the world file (default: anywhere seen)")
     same_within: float = Field(0.5, gt=0.0, le=2.0, description="metres within which two sightings are one person")
+    second_looks: int = Field(4, ge=0, le=8, description="at most this many people who did not match get a look aimed at them")
 
 
 def room_rect(world_path: Any, room: str | None) -> tuple[float, float, float, float] | None:
@@ -66,15 +70,72 @@ class CountPeopleAround(FindPerson):
     def initialise(self) -> None:
         super().initialise()
         self._rect = room_rect(self.ctx.world_path, self.params.room)
+        self._targets: list[tuple[float, float]] | None = None  # second looks still to take (None: not planned yet)
+        self._aimed: Any = None  # the motion of the look under way
 
-    def update(self) -> str:
-        if not self._looked() or self._turned_to_next():
-            return RUNNING
-        memory = _memory(self)
+    def _groups(self) -> list[list[Person]]:
         groups = distinct(self._seen, self.params.same_within)
         if self._rect is not None:  # where the person was seen last
             x0, y0, x1, y1 = self._rect
             groups = [g for g in groups if x0 <= g[-1].position[0] <= x1 and y0 <= g[-1].position[1] <= y1]
+        return groups
+
+    def _plan_second_looks(self) -> list[tuple[float, float]]:
+        """Where the people who did not match stand (farthest first), when a closer, centred look
+        could read them otherwise: nobody is looked at twice when nothing but the name was asked."""
+        memory = _memory(self)
+        robot = self.ctx.robot
+        here = robot.base.pose if robot.has("base") else None
+        out = []
+        for g in self._groups():
+            if any(self.params.matches(p, memory) for p in g):
+                continue
+            x, y = float(g[-1].position[0]), float(g[-1].position[1])
+            far = here is None or math.hypot(x - here.x, y - here.y) > 1.5
+            if far:
+                out.append((x, y))
+        if here is not None:
+            out.sort(key=lambda q: -math.hypot(q[0] - here.x, q[1] - here.y))
+        return out[: self.params.second_looks]
+
+    def _aim(self, x: float, y: float) -> Any:
+        robot = self.ctx.robot
+        if robot.has("head"):
+            return robot.head.look_at([x, y, 1.1])
+        p = robot.base.pose
+        return robot.base.go_rel(0.0, 0.0, math.remainder(math.atan2(y - p.y, x - p.x) - p.yaw, 2 * math.pi))
+
+    def _second_looks_done(self) -> bool:
+        """One aimed look per planned person, their sightings added to ``_seen``; False while looking."""
+        if self._targets is None:
+            self._targets = self._plan_second_looks()
+            if self._targets:
+                self.ctx.log(f"count_people_around: a second look at {len(self._targets)} who did not match")
+        if self._aimed is not None:
+            if not self._aimed.done and self.ctx.clock.now() - self._t < 6.0:
+                return False
+            if self.ctx.clock.now() - self._t < self.params.settle:
+                return False
+            self._aimed = None
+            self._seen += [_memory(self).observe(p) for p in look(self.ctx.robot, self._detector)]
+        if self._targets:
+            self._aimed = self._aim(*self._targets.pop(0))
+            self._t = self.ctx.clock.now()
+            return False
+        return True
+
+    def terminate(self, outcome: str) -> None:
+        if self._aimed is not None and not getattr(self._aimed, "done", True) and outcome == HALTED:
+            self._aimed.cancel()
+        super().terminate(outcome)
+
+    def update(self) -> str:
+        if self._targets is None and (not self._looked() or self._turned_to_next()):
+            return RUNNING
+        if not self._second_looks_done():
+            return RUNNING
+        memory = _memory(self)
+        groups = self._groups()
         # a person counts when one sighting of them matches (a gesture read wrongly from one side
         # is not a second person, nor a reason to miss them)
         found = [next(p for p in g if self.params.matches(p, memory)) for g in groups

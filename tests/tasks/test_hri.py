@@ -109,3 +109,51 @@ def test_count_people_around_counts_each_person_once_across_headings() -> None:
             Person(position=[5.0, 1.0, 1.0], track_id=2)]
     groups = distinct(seen, 0.5)
     assert [len(g) for g in groups] == [2, 2, 1]
+
+
+def test_count_people_around_takes_a_second_look_at_who_did_not_match(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """From the 8 headings a waving man 3 m away read 'none'; one look aimed at him read 'waving'
+    (eval, count of waving persons): a person who does not match, seen from afar, is looked at again."""
+    from types import SimpleNamespace
+
+    import skills.perception.people_skills as ps
+    from skills.hri import count
+    from skills.hri.count import CountPeopleAround
+    from skills.perception.models import Person
+
+    aimed: list[list[float]] = []
+
+    class Head:
+        pan, tilt = 0.0, 0.0
+
+        def move_to(self, pan: float, tilt: float) -> Handle:
+            return Handle()
+
+        def look_at(self, target: list[float]) -> Handle:
+            aimed.append(list(target))
+            return Handle()
+
+    class Body:
+        head = Head()
+        base = SimpleNamespace(pose=SimpleNamespace(x=0.0, y=0.0, yaw=0.0))
+        description = None
+
+        def has(self, part: str) -> bool:
+            return part in ("head", "base", "camera")
+
+    class B:
+        robot = Body()
+        world_path = None
+
+        def step(self, dt: float) -> None: ...
+
+        def close(self) -> None: ...
+
+    far = [Person(position=[3.0, 0.2, 1.0], gesture="none")]  # every heading: the gesture not read
+    monkeypatch.setattr(ps, "look", lambda robot, det: list(far) if not aimed else [])
+    monkeypatch.setattr(count, "look", lambda robot, det: [Person(position=[3.05, 0.2, 1.0], gesture="waving")])
+    node = SkillNode(CountPeopleAround, {"gesture": "waving", "views": 2})
+    statuses = tick(node, 400, backend=B())
+    assert statuses[-1] == "succeeded"
+    assert len(aimed) == 1 and aimed[0][:2] == [3.0, 0.2]
+    assert node.rt.blackboard.get("perception.count") == 1  # the second look's reading counts him
