@@ -3,8 +3,9 @@
 :func:`stage` rewrites a world's start state for a command's tasks as a referee sets up the
 arena: the object a ``find_object`` names goes on the reachable part of the placement (or of a
 room's open placement) the command says - its front strip, facing the approach pose, as a referee
-puts it where a robot could take it - and an object named without a place leaves a shut or deep
-piece (the refrigerator, a drawer, a bookshelf's shelf) for an open placement of its category; a
+puts it where a robot could take it; a shut or deep piece named (the refrigerator, a bookshelf) is
+not a placement this arena offers, so the object goes where it is kept (an open placement of its
+category, else of the piece's room), and one named without a place leaves such a piece too; a
 command that asks to put something *on* a piece nothing can stand on reachably (the refrigerator's
 1.8 m top) is unstageable. The person a ``find_person`` names or describes stands by the place named, with
 the gesture and shirt asked for; everything else stays where the world's seed put it. A name or
@@ -95,13 +96,19 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
     def is_open(name: str) -> bool:
         return furn.get(name, {}).get("kind") in OPEN_KINDS and bool(locs.get(name, {}).get("placement"))
 
-    def open_spot(where: str | None) -> str | None:
+    def open_spot(where: str | None, name: str | None = None) -> str | None:
         if where is None:
             return None
         if where in locs:
             if is_open(where):
                 return where
-            where = locs[where]["room"]  # a shelf or a closed piece: an open placement of its room
+            # a shelf or a shut piece (the refrigerator): where the object is kept, its category's open
+            # placement (the search looks there next), else an open placement of the piece's room
+            cat = objects.get(name, {}).get("category") if name else None
+            kept = sorted(n for n, loc in locs.items() if cat and loc.get("category") == cat and is_open(n))
+            if kept:
+                return rng.choice(kept)
+            where = locs[where]["room"]
         if where in rooms:
             spots = sorted(n for n, loc in locs.items() if loc.get("room") == where and is_open(n))
             if not spots:
@@ -157,7 +164,7 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
             if where is None and args.get("candidates"):  # the likely places: an open one first (the search looks there)
                 cands = [str(c) for c in args["candidates"]]
                 where = rng.choice([c for c in cands if is_open(c)] or cands)
-            spot = open_spot(where) if where is not None else home_spot(name)
+            spot = open_spot(where, name) if where is not None else home_spot(name)
             if spot is not None and name not in st.objects:
                 put(name, spot)
         if kind == "place" and isinstance(args.get("on"), str) and not _ref(args["on"]):

@@ -27,7 +27,8 @@ def test_the_named_object_goes_where_the_command_says() -> None:
 
 @pytest.mark.parametrize(("sentence", "name", "spots"), [
     ("Navigate to the kitchen counter then look for an apple and grasp it and bring it to me", "apple", {"kitchen counter"}),
-    ("Give me an orange from the refrigerator", "orange", {"kitchen table", "kitchen counter"}),  # shut: the room's open placements
+    ("Give me an orange from the refrigerator", "orange", {"coffee table"}),  # shut: where fruits are kept (searched next)
+    ("take a spoon from the bookshelf and bring it to me", "spoon", {"coffee table", "side table"}),  # cutlery is kept in the sink: the room's
     ("Bring me a cola", "cola", {"side table"}),               # in the refrigerator by the seed: the open drinks placement
     ("Bring me the decorations", None, {"bedside table"}),     # the candidates' open one (the bookshelf is deep)
 ])
