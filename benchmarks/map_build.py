@@ -66,7 +66,7 @@ def episode(world: str, robot: str, seed: int, budget: float, scan_matching: boo
 
         path = save_map(grid, out)
         save_doors(doors, path)
-        save_surfaces(rep, grid, path)
+        save_surfaces(rep, grid, path, doors)
     return {**a, "pose_m": math.hypot(x - t.x, y - t.y), "pose_deg": abs(math.degrees(math.remainder(yaw - t.yaw, 2 * math.pi))),
             "reachable": ok / max(len(P.approaches), 1), "missing": missing, "matched": rep.matched / max(rep.scans, 1),
             "sim": rep.sim_time, "wall": time.perf_counter() - t0}

@@ -58,14 +58,20 @@ class MonteCarloLocalizer:
                  z_rand: float = 0.1, range_max: float = 10.0, beams: int = 120,
                  alphas: tuple[float, float, float, float] = (0.05, 0.01, 0.05, 0.01),
                  update_min_d: float = 0.03, update_min_a: float = 0.05, seed: int = 0,
-                 inlier_dist: float = 0.15, clearance: float = 0.15) -> None:
+                 inlier_dist: float | None = None, clearance: float = 0.15) -> None:
         self.grid = grid
         self.n = particles
         self.n_track = particles
         self.alphas = alphas
         self.beams = beams
         self.update_min_d, self.update_min_a = update_min_d, update_min_a
-        self.inlier_dist = inlier_dist
+        # how near a mapped surface a beam must end to be explained (consistency): 15 cm on a 5 cm
+        # map (its surfaces are up to half a cell off, more where its SLAM shifted a room), 10 cm
+        # on a fine layer of measured surfaces (map survey), whose surfaces are within a
+        # centimetre: a tracking robot's scans still read 0.89 or more there (HSR tour, 5608
+        # checks), and a wrong pose gets fewer beams explained by a surface that happens to pass
+        # nearby (a kidnapped robot's scan at the wrong pose: 0.24-0.36 instead of 0.41-0.45)
+        self.inlier_dist = inlier_dist if inlier_dist is not None else (0.10 if grid.resolution <= 0.02 else 0.15)
         self.rng = np.random.default_rng(seed)
         occ = grid.data >= 50
         self._occ = occ

@@ -99,15 +99,19 @@ def build_map(backend, robot: str, resolution: float = 0.05, budget: float = 600
     return crop_to_known(close_boundaries(rep.grid, world_doors, inside=rep.start[:2])), world_doors, rep
 
 
-def save_surfaces(rep, grid, map_yaml):  # type: ignore[no-untyped-def]
+def save_surfaces(rep, grid, map_yaml, doors=()):  # type: ignore[no-untyped-def]
     """Write ``<map>.loc.yaml``: the surfaces where the laser measured them, on a 1 cm grid
-    (:func:`skills.navigation.mapping.surface_grid`), the map the robot's localiser uses."""
+    (:func:`skills.navigation.mapping.surface_grid`), the map the robot's localiser uses, closed
+    at the boundary doorways as the map is (the laser measures no surface there: open, a wrong
+    pose's beams out of the doorway would count neither way, see :mod:`skills.navigation.survey`)."""
     from robots.localisation.maps import save_localisation_map
+    from skills.navigation.doors import close_boundaries
     from skills.navigation.mapping import surface_grid
 
     if getattr(rep, "mapper", None) is None:
         return None
-    return save_localisation_map(surface_grid(rep.mapper, grid), map_yaml)
+    layer = close_boundaries(surface_grid(rep.mapper, grid), list(doors), inside=rep.start[:2])
+    return save_localisation_map(layer, map_yaml)
 
 
 def build(args: argparse.Namespace) -> int:
@@ -142,7 +146,7 @@ def build(args: argparse.Namespace) -> int:
         backend.close()
     path = save_map(grid, args.out)
     doors = save_doors(world_doors, path)
-    save_surfaces(rep, grid, path)
+    save_surfaces(rep, grid, path, world_doors)
     g = grid
     free = float((g.data == 0).sum()) * g.resolution**2
     print(f"wrote {path}{f' and {doors.name}' if doors else ''} ({g.shape[1]}x{g.shape[0]} cells at {g.resolution:g} m, "
@@ -169,7 +173,7 @@ def survey_cmd(args: argparse.Namespace) -> int:
     from engine.errors import HomebotError
     from engine.registry import backend_factory
     from robots.localisation.maps import localisation_map_path, save_map
-    from skills.navigation.doors import doors_from_world
+    from skills.navigation.doors import doors_from_world, load_doors
     from skills.navigation.limits import BaseLimits
     from skills.navigation.mapio import load_map
     from skills.navigation.survey import DEFAULT_ROUTE, survey
@@ -192,7 +196,8 @@ def survey_cmd(args: argparse.Namespace) -> int:
         if hasattr(backend, "open_doors"):
             backend.open_doors([d.name for d in doors_from_world(wpath) if d.kind == "door"])
         log = (lambda s: None) if args.quiet else (lambda s: print(s, file=sys.stderr))
-        layer, _, stats = survey(backend, grid, route, P.start, BaseLimits.for_robot(args.robot).radius, log=log)
+        layer, _, stats = survey(backend, grid, route, P.start, BaseLimits.for_robot(args.robot).radius, log=log,
+                                 doors=load_doors(args.map) or doors_from_world(wpath))
     finally:
         backend.close()
     out = Path(args.out) if args.out else localisation_map_path(args.map)

@@ -15,6 +15,15 @@ The route is driven on the map (the robot localises in it); the surfaces are map
 own estimate, started from the world's ``robot_start`` like ``homebot map build``, never at the
 localiser's estimate on the old map (that would copy the old map's offsets into the new layer).
 Free space is the map's own, plus what the survey saw free. The simulator's truth is not read.
+
+The layer is closed at the house's edge as the map is (:func:`skills.navigation.doors.close_boundaries`
+with the map's boundary doors): the laser never measures a surface across the front doorway, so
+the layer would leave it open, and a beam drawn from a wrong pose out of that doorway ends in
+unknown space, which the localiser's consistency check counts neither way. That is how a robot
+kidnapped from the hallway to the living room went unnoticed on the first survey layer: its
+cloud settled just inside the front door, where the living room's scan sends some thirty beams
+out of the house, and the share the map could judge still looked consistent (0.6 against 0.35 on
+the closed 5 cm map). Closed, those beams cross the boundary and count against the pose.
 """
 
 from __future__ import annotations
@@ -22,6 +31,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
+from skills.navigation.doors import DoorEntry, close_boundaries
 from skills.navigation.grid import FREE, UNKNOWN, OccupancyGrid
 from skills.navigation.mapping import LogOddsMapper, surface_grid
 
@@ -33,9 +43,10 @@ DEFAULT_ROUTE = ("desk", "office chair", "hallway cabinet", "bed", "bedside tabl
 
 def survey(backend, grid: OccupancyGrid, route: Sequence[str], start: tuple[float, float, float],  # type: ignore[no-untyped-def]
            radius: float, dt: float = 0.05, log: Callable[[str], None] = lambda s: None,
-           max_leg: float = 180.0) -> tuple[OccupancyGrid, LogOddsMapper, dict]:
+           max_leg: float = 180.0, doors: Sequence[DoorEntry] = ()) -> tuple[OccupancyGrid, LogOddsMapper, dict]:
     """Drive ``route`` (location names, one ``navigate`` each) on ``backend``'s robot and map every
-    other tick; returns (the localisation layer on ``grid``'s lattice, the mapper, stats)."""
+    other tick; returns (the localisation layer on ``grid``'s lattice, closed at ``doors``' boundary
+    doorways, the mapper, stats)."""
     from engine.clock import SimClock
     from engine.node import SkillNode
     from engine.runner import Runner
@@ -87,5 +98,6 @@ def survey(backend, grid: OccupancyGrid, route: Sequence[str], start: tuple[floa
     seen = mapper.grid().data[dr : dr + h, dc : dc + w].copy()
     seen[(seen == UNKNOWN) & (grid.data == FREE)] = FREE
     layer = surface_grid(mapper, OccupancyGrid(seen, res, grid.origin, grid.occupied_thresh, grid.free_thresh))
+    layer = close_boundaries(layer, list(doors), inside=start[:2])
     stats = {"legs": outcomes, "scans": slam.stats.scans, "matched": slam.stats.matched}
     return layer, mapper, stats

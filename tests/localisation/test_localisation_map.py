@@ -84,3 +84,43 @@ def test_walls_on_cell_boundaries_stay_where_they_were_measured(tmp_path):
     assert localisation_map_path(path).name == "room.loc.yaml"
     assert load_localisation_map(path).resolution == 0.01
     assert load_localisation_map(path).shape == fine.shape
+
+
+def _cast(grid, pose, mount: float = 0.1675, n: int = 721) -> tuple[np.ndarray, np.ndarray]:
+    """A 270-degree noise-free scan ray-cast in ``grid`` (5 mm steps) from a lidar ``mount`` m ahead
+    of the base at ``pose``; ``inf`` where no mapped surface is met within 10 m."""
+    x, y, t = pose
+    sx, sy = x + mount * math.cos(t), y + mount * math.sin(t)
+    ang = np.linspace(-0.75 * math.pi, 0.75 * math.pi, n)
+    r = np.arange(0.05, 10.0, 0.005)
+    row, col = grid.world_to_cell(sx + np.cos(ang + t)[:, None] * r, sy + np.sin(ang + t)[:, None] * r)
+    h, w = grid.shape
+    ok = (row >= 0) & (row < h) & (col >= 0) & (col < w)
+    occ = np.zeros(row.shape, dtype=bool)
+    occ[ok] = grid.data[row[ok], col[ok]] == OCCUPIED
+    return np.where(occ.any(axis=1), r[occ.argmax(axis=1)], np.inf), ang
+
+
+def test_the_shipped_layer_is_closed_at_the_front_door_so_a_kidnapping_reads_inconsistent():
+    """The apartment's localisation layer (``homebot map survey``) is closed at the front doorway
+    as the map is. Open, the living room's scan drawn from just inside the front door (where the
+    cloud of a robot kidnapped from the hallway settled) sent some thirty beams out of the house
+    into unknown space, which count neither way, and the pose read up to 0.61 consistent (0.67
+    with the 5 cm map's 15 cm gate): above the service's 0.55, the kidnapping went unnoticed."""
+    from robots.localisation.maps import SHIPPED_MAPS
+    from robots.localisation.service import LocaliserConfig
+
+    layer = load_localisation_map(SHIPPED_MAPS / "apartment.yaml")
+    assert layer.resolution == 0.01
+    r, c = layer.world_to_cell(4.5, 0.0)  # the front doorway
+    assert layer.data[r, c] == OCCUPIED
+    rows, cols = np.nonzero(layer.data == 0)
+    xs, ys = layer.cell_to_world(rows, cols)
+    assert ys.min() > -0.05 and xs.min() > -0.05 and xs.max() < 10.05 and ys.max() < 9.05  # nothing free outside
+    mcl = MonteCarloLocalizer(layer)
+    truth = (3.97, 5.05, -0.40)  # in the living room, facing the hallway's doorway
+    ranges, angles = _cast(layer, truth)
+    assert mcl.consistency(ranges, angles, (0.1675, 0.0, 0.0), truth) > 0.95
+    lost = LocaliserConfig().lost_consistency
+    for wrong in [(3.88, 0.62, -0.27), (3.88, 0.62, -0.40), (3.95, 0.62, -0.45)]:  # 4.4 m south
+        assert mcl.consistency(ranges, angles, (0.1675, 0.0, 0.0), wrong) < lost, wrong

@@ -1,4 +1,4 @@
-image: apartment.survey.loc.png
+image: apartment.loc.png
 mode: trinary
 resolution: 0.01
 origin: [-0.55, -0.6, 0]
