@@ -27,11 +27,15 @@ states:
   name_object:
     skill: name_of
     params: {value: $object}
-    transitions: {succeeded: look_where_said, failed: name_category}
+    transitions: {succeeded: where_said, failed: name_category}
   name_category:
     skill: name_of
     params: {value: $category}
-    transitions: {succeeded: look_where_said, failed: report}
+    transitions: {succeeded: where_said, failed: report}
+  where_said:                        # no place said ("bring me the decorations"): the search straight away
+    skill: check                     # (a first look at the search's first place, then the search from it
+    params: {condition: "$where != null"}  # again, looked there twice: 200 s went by, eval seed 405)
+    transitions: {succeeded: look_where_said, failed: search_elsewhere}
   look_where_said:
     skill: find_object
     params: {what: $name, location: $where, max_locations: 1}
