@@ -226,8 +226,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.repeats < 1:
         raise SystemExit("--repeats must be 1 or more")
     seeds = parse_seeds(args.seeds)
-    from sim.render_worker import prefork
+    from sim.render_worker import prefork, preload
 
+    preload()  # the imports prefork does first: `homebot run` needs them for its backend anyway
     t0 = time.perf_counter()
     forked = prefork()  # what `homebot run --mcap` does once, before its backend
     fork_s = time.perf_counter() - t0

@@ -535,10 +535,29 @@ def gl_loaded() -> bool:
     return any(name in maps for name in GL_LIBRARIES)
 
 
+WORKER_MODULES = ("pybullet", "pybullet_utils.bullet_client", "cv2", "sim.backend", "sim.sensors", "sim.world",
+                  "sim.parts.body", "robots.recording")
+"""What a worker runs on (and unpickles its setup with). ``homebot run`` forks the zygote before
+it builds its backend, i.e. before it has imported pybullet and the sim: without these imports
+first every worker paid them itself (0.6-0.9 CPU-s, more than loading its renderer). The run's
+process imports them a moment later anyway; none loads a GL driver (that happens when a client
+loads the EGL plugin)."""
+
+
+def preload() -> None:
+    """Import :data:`WORKER_MODULES` in this process (the zygote's parent), each if it can be."""
+    import importlib
+
+    for name in WORKER_MODULES:
+        with contextlib.suppress(ImportError):
+            importlib.import_module(name)
+
+
 def prefork(warm: bool = True) -> bool:
     """Fork the render workers' zygote now, if this process can still be forked safely (POSIX,
     no OpenGL driver loaded yet); True when there is one. Cheap (a fork of this process, which
-    then sleeps on a socket) and idempotent; the zygote ends with this process.
+    then sleeps on a socket, after importing what the workers need: :func:`preload`) and
+    idempotent; the zygote ends with this process.
 
     ``warm``: also fork the next recording's worker now, which loads its renderer (EGL's start
     and first frame: most of a worker's start) while the backend is being built; the next
@@ -546,7 +565,10 @@ def prefork(warm: bool = True) -> bool:
     global _ZYGOTE, _WARM
     if _ZYGOTE is None or not _ZYGOTE.alive():
         _ZYGOTE = _WARM = None
-        if os.name != "posix" or not hasattr(os, "fork") or not hasattr(socket, "send_fds") or gl_loaded():
+        if os.name != "posix" or not hasattr(os, "fork") or not hasattr(socket, "send_fds"):
+            return False
+        preload()
+        if gl_loaded():
             return False
         with contextlib.suppress(OSError):
             _ZYGOTE = _Zygote()
