@@ -23,8 +23,10 @@ SCRIPT = r"""
 import json, os
 import numpy as np, cv2
 from sim import render_worker as W
+import sys
 before = W.gl_loaded()
 ok = W.prefork()
+preloaded = [m for m in W.WORKER_MODULES if m not in sys.modules]  # imported before the fork
 from robots.recording import encode_rgbd
 from sim.backend import SimBackend
 b = SimBackend("hsr", world="apartment", seed=3, echo=None)
@@ -41,7 +43,7 @@ b.close()
 d_worker = cv2.imdecode(np.frombuffer(frame.image[2], np.uint8), cv2.IMREAD_UNCHANGED).astype(int)
 d_here = cv2.imdecode(np.frombuffer(encode_rgbd(img.rgb, img.depth)[1], np.uint8), cv2.IMREAD_UNCHANGED).astype(int)
 rgb = cv2.cvtColor(cv2.imdecode(np.frombuffer(frame.image[1], np.uint8), cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
-print(json.dumps({"gl_before": before, "prefork": ok, "gl_after": W.gl_loaded(), "started": worker.started,
+print(json.dumps({"gl_before": before, "prefork": ok, "not_preloaded": preloaded, "gl_after": W.gl_loaded(), "started": worker.started,
                   "error": worker.error, "startup_cpu": worker.startup_cpu, "seen": float((d_here > 0).mean()),
                   "depth_same": float((np.abs(d_worker - d_here) <= 1).mean()),
                   "rgb_diff": float(np.abs(rgb.astype(int) - img.rgb.astype(int)).mean()),
@@ -65,6 +67,7 @@ def test_forked_worker_sees_what_the_sensors_see_and_ends_with_the_process() -> 
     assert out.returncode == 0, out.stderr[-2000:]
     r = json.loads(out.stdout.strip().splitlines()[-1])
     assert r["gl_before"] is False and r["prefork"] is True and r["gl_after"] is True
+    assert r["not_preloaded"] == []  # the zygote holds the worker's imports: no worker pays them
     assert r["started"] == "fork (warm)" and r["error"] is None and r["startup_cpu"] > 0
     assert r["seen"] > 0.5  # the camera sees the room
     assert r["depth_same"] > 0.999  # same render, same noise draws (a rounding at most)
