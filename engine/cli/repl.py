@@ -56,6 +56,7 @@ examples:
   homebot repl --backend dry --arena missions/arenas/eindhoven2024.yaml
   echo "go to the kitchen" | homebot repl --backend dry
   homebot repl --backend sim --speed 4           # four seconds of robot time per second
+  homebot repl --backend sim --gui                # and watch it in the simulator's window
   homebot repl --backend sim --mcap session.mcap --live   # record it, and watch it in Foxglove"""
 
 COMMANDS = (":help", ":tasks", ":watch", ":pause", ":resume", ":cancel", ":clear", ":wait", ":speed", ":arena",
@@ -95,6 +96,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--speed", metavar="N|max", type=_speed_arg, default=1.0,
                         help="robot time per wall-clock second: 1 real time (default), 4 four times faster, "
                              "max as fast as the machine goes (also :speed at the prompt)")
+    parser.add_argument("--gui", action="store_true", help="show the simulator's window (sim backend; needs a display)")
     from engine.cli.run import add_recording_arguments
 
     add_recording_arguments(parser)  # --mcap FILE, --live [--port P], --image-hz HZ
@@ -113,7 +115,7 @@ class Session:
     """The REPL's state: the language front end, the queue and the thread that runs it."""
 
     def __init__(self, arena: str | None, backend: str, robot: str, world: str | None, out: Any,
-                 tasks: str | None = None, err: Any = None, speed: float | None = 1.0) -> None:
+                 tasks: str | None = None, err: Any = None, speed: float | None = 1.0, gui: bool = False) -> None:
         from engine.language import front_end
 
         self.tasks_dir = Path(tasks) if tasks else default_tasks_dir()
@@ -139,6 +141,7 @@ class Session:
         self.active: list[str] = []  # the active state paths after the last tick
         self.t = 0.0
         self.speed = speed  # robot seconds per wall second; None: unpaced (max)
+        self.gui = gui  # the simulator's window (the backend opens it when the first task is queued)
         self._pace_from: tuple[float, float, float] | None = None  # (wall, robot time, speed) pacing counts from
 
     # -- the queue ----------------------------------------------------------------------------
@@ -157,7 +160,10 @@ class Session:
             from engine.cli.run import prepare_recording
 
             prepare_recording(self.record_args)
-        self.backend = backend_factory(self.backend_name)(robot=self.robot, world=self.world, seed=0)
+        if self.gui and self.backend_name == "dry":
+            self.err.print("--gui: the dry backend has no robot to show; running without a window", markup=False)
+        extra = {"gui": True} if self.gui else {}
+        self.backend = backend_factory(self.backend_name)(robot=self.robot, world=self.world, seed=0, **extra)
         self.queue = TaskQueue(task_factory(self.tasks_dir), keep_alive=True, policy="skip")
         from engine.trace import Tracer
 
@@ -484,7 +490,7 @@ def run(args: argparse.Namespace) -> int:
     out = console(highlight=False, soft_wrap=True)
     err = console(sys.stderr, highlight=False, soft_wrap=True)
     session = Session(args.arena, args.backend or _default_backend(), args.robot, args.world, out, args.tasks, err,
-                      speed=getattr(args, "speed", 1.0))
+                      speed=getattr(args, "speed", 1.0), gui=getattr(args, "gui", False))
     session.record_args = args if (getattr(args, "mcap", None) or getattr(args, "live", False)) else None
     interactive = sys.stdin.isatty()
     readline = _readline_setup(session)

@@ -34,7 +34,7 @@ states:
 """
 
 
-def _session(tmp_path: Path, drive: float = 30.0) -> tuple[Session, io.StringIO]:
+def _session(tmp_path: Path, drive: float = 10.0) -> tuple[Session, io.StringIO]:
     tasks = tmp_path / "tasks"
     tasks.mkdir()
     for kind in ("navigate", "find_object", "pick", "give"):
@@ -49,9 +49,9 @@ def test_tasks_shows_what_perception_last_saw_and_the_queue(tmp_path: Path) -> N
     try:
         s.handle("Go to the kitchen then find a cup and take it and bring it to me")
         s.handle(":wait running 300")
-        s.handle(":tasks")  # the first navigate takes 30 s: it is running, the rest queued
+        s.handle(":tasks")  # the first navigate takes 10 s: it is running, the rest queued
         s.handle(":cancel")
-        s.handle(":speed max")  # the second navigate's 30 s of robot time, unpaced
+        s.handle(":speed max")  # the second navigate's 10 s of robot time, unpaced
         s.handle(":wait 300")
         s.handle(":tasks")
     finally:
@@ -64,6 +64,21 @@ def test_tasks_shows_what_perception_last_saw_and_the_queue(tmp_path: Path) -> N
     assert "perception: t=" in last and "it: cup at (1.00, 2.00, 0.80)" in last
     assert last.count("done     ") == 5 and "-> cancelled" in last
     assert "speed: max (unpaced)" in out
+
+
+def test_gui_on_dry_says_there_is_nothing_to_show(tmp_path: Path) -> None:
+    tasks = tmp_path / "tasks"
+    tasks.mkdir()
+    (tasks / "navigate.yaml").write_text(SEEN.format(kind="navigate", seconds=0.1))
+    buf = io.StringIO()
+    con = Console(file=buf, width=200, force_terminal=False, highlight=False)
+    s = Session(None, "dry", "hsr", None, con, str(tasks), con, speed=None, gui=True)
+    try:
+        s.handle("go to the kitchen")
+        s.handle(":wait 30")
+    finally:
+        s.close()
+    assert "--gui: the dry backend has no robot to show" in buf.getvalue() and "queue idle" in buf.getvalue()
 
 
 def test_speed_words() -> None:
