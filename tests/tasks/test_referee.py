@@ -162,3 +162,32 @@ def test_the_count_judge_counts_only_people_with_every_attribute_named() -> None
     assert _true_count(truth, {"what": "persons", "pose": "sitting", "where": "kitchen"}) == 2
     assert _true_count(truth, {"what": "persons", "color": "white", "clothes": "shirts", "where": "kitchen"}) == 1
     assert _true_count(truth, {"what": "persons", "where": "office"}) == 0
+
+
+def test_the_judge_follows_a_categorys_it_to_the_member_picked_and_a_give_of_nothing_fails() -> None:
+    """"Bring me the decorations": `$it` is whichever decoration was found; the give check had
+    passed with nothing in the hand (any person holding nothing 'held' None)."""
+    from types import SimpleNamespace
+
+    import yaml
+
+    from engine.tasks import Task
+    from sim.referee import judge
+
+    d = yaml.safe_load(WORLD.read_text())
+    tasks = [Task(kind="find_object", args={"category": "decorations"}), Task(kind="pick", args={"object": "$it"}),
+             Task(kind="navigate", args={"to": "operator"}), Task(kind="give", args={"object": "$it", "to": "operator"})]
+    start = d["robot_start"]
+    at_shelf = {"postcard": (9.6, 6.5, 0.9), "candle": (9.6, 6.3, 1.3)}
+    in_hand = {"postcard": (8.9, 6.5, 0.95), "candle": (9.6, 6.3, 1.3)}
+    snaps = {0: {"robot": (9.0, 6.5), "objects": at_shelf}, 1: {"robot": (9.0, 6.5), "objects": in_hand},
+             2: {"robot": (start[0], start[1]), "objects": in_hand}}
+    nobody = SimpleNamespace(agents={"Alex": SimpleNamespace(name="Alex", holding=None)})
+    truth = SimpleNamespace(d=d, b=SimpleNamespace(agents=nobody), robot=lambda: (start[0], start[1]),
+                            obj=lambda n: (start[0] + 3.0, start[1], 0.9) if n == "postcard" else None)
+    checks = {c["what"]: c for c in judge(truth, tasks, snaps, ["succeeded"] * 4)}
+    assert checks["robot found one of the decorations"]["ok"]
+    assert checks["postcard in the robot's hand"]["ok"]  # the one the pick moved
+    assert not checks["postcard handed to the operator"]["ok"]  # 3 m away, nobody holds it
+    nothing = judge(truth, [Task(kind="give", args={"object": "$it", "to": "Alex"})], {}, ["succeeded"])
+    assert nothing[0]["ok"] is False
