@@ -164,6 +164,17 @@ def class_geometry(model) -> list[float]:  # type: ignore[no-untyped-def]
     return [round(float(max(sx, sy)), 4), round(float(min(sx, sy)), 4), round(float(sz), 4)]
 
 
+def class_profile(model) -> list[list[float]] | None:  # type: ignore[no-untyped-def]
+    """A utensil's parts along its length as built (``sim/objects.py``): ``[[handle length, handle
+    width], [head length, head width]]`` in metres (the size check reads a half-hidden spoon's width
+    slice by slice); None for every other shape."""
+    if model.shape != "utensil":
+        return None
+    sx, sy, _ = model.size
+    head = 0.3 * sx
+    return [[round(float(sx - head), 4), round(float(0.6 * sy), 4)], [round(float(head), 4), round(float(sy), 4)]]
+
+
 def size_siblings(library: dict) -> list[list[str]]:  # type: ignore[type-arg]
     """Groups of library classes of one shape and one colour (spoon, fork and knife): only their
     size tells them apart, which the default detector measures in the depth image."""
@@ -230,6 +241,7 @@ def build_dataset(world_name: str, out: Path, images: int = 3000, seed: int = 0,
         "nc": len(names), "names": names,
         "sizes": {n: class_geometry(world.library[n]) for n in names},
         "siblings": size_siblings(world.library),
+        "profiles": {n: p for n in names if (p := class_profile(world.library[n])) is not None},
         "homebot": {"world": world_name, "seed": seed, "images": images, "views_per_model": views_per_model,
                     "backgrounds": len(views), "renderer": rooms.renderer_name,
                     "camera": {"width": rooms.K.width, "height": rooms.K.height, "fx": rooms.K.fx}},

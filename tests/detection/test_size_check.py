@@ -13,7 +13,13 @@ import pytest
 
 from robots.hal import CameraIntrinsics, RGBDImage
 from skills.perception.detectors.centernet import decode_centernet, decode_checked
-from skills.perception.detectors.sizecheck import likelihood, measure, reweigh, usable
+from skills.perception.detectors.sizecheck import (
+    likelihood,
+    measure,
+    profile_likelihood,
+    reweigh,
+    usable,
+)
 
 K = CameraIntrinsics.from_fov(640, 480, 1.047)
 FLOOR = 0.72  # the sink basin's floor height (m)
@@ -31,9 +37,11 @@ def _look_at(eye: np.ndarray, target: np.ndarray) -> np.ndarray:
     return T
 
 
-def _scene(label: str, yaw: float, centre=(0.0, 0.0), noise: float = 0.0008, seed: int = 0) -> RGBDImage:
-    """Depth of one utensil (sim/objects.py's parts: handle 0.7 L x 0.3 W, head 0.3 L x W, half the
-    bounding box tall) on the floor, from 1.33 m high and 0.55 m back, looking down at it."""
+def _scene(label: str, yaw: float, centre=(0.0, 0.0), noise: float = 0.0008, seed: int = 0,
+           seen: tuple[float, float] = (-1.0, 1.0)) -> RGBDImage:
+    """Depth of one utensil (sim/objects.py's parts: handle 0.7 L x 0.6 W, head 0.3 L x W, half the
+    bounding box tall) on the floor, from 1.33 m high and 0.55 m back, looking down at it; ``seen``:
+    the stretch along it (m from its middle, the head towards +) that the sink's rim leaves in view."""
     L, W, H = UTENSILS[label]
     h = H / 2
     eye = np.array([centre[0] - 0.55, centre[1], 1.33])
@@ -46,7 +54,8 @@ def _scene(label: str, yaw: float, centre=(0.0, 0.0), noise: float = 0.0008, see
     a = math.cos(yaw) * px + math.sin(yaw) * py  # along the utensil
     b = -math.sin(yaw) * px + math.cos(yaw) * py
     head = 0.3 * L
-    on = ((a >= -L / 2) & (a < L / 2 - head) & (np.abs(b) <= 0.15 * W)) | ((a >= L / 2 - head) & (a <= L / 2) & (np.abs(b) <= W / 2))
+    on = ((a >= -L / 2) & (a < L / 2 - head) & (np.abs(b) <= 0.3 * W)) | ((a >= L / 2 - head) & (a <= L / 2) & (np.abs(b) <= W / 2))
+    on &= (a >= seen[0]) & (a <= seen[1])
     depth = np.where(on, t_top, depth).astype(np.float32)
     depth += np.random.default_rng(seed).normal(0, noise, depth.shape).astype(np.float32)
     return RGBDImage(np.full((480, 640, 3), 128, np.uint8), depth, K, T), on
@@ -71,6 +80,35 @@ def test_a_utensil_is_measured_and_told_from_the_other_two(label: str, yaw: floa
     likes = [likelihood(m, tuple(g)) for g in SIZES]
     assert NAMES[int(np.argmax(likes))] == label
     assert likes[3] < 1e-3  # a 20 cm tall box is ruled out by the height alone
+
+
+# sim.dataset.class_profile: (handle length, width), (head length, width)
+PARTS = {n: [(0.7 * L, 0.6 * W), (0.3 * L, W)] for n, (L, W, _) in UTENSILS.items()}
+
+
+@pytest.mark.parametrize("label", list(UTENSILS))
+@pytest.mark.parametrize("part", ["handle", "head"])
+def test_a_half_hidden_utensil_is_told_by_its_width_profile(label: str, part: str) -> None:
+    """The sink's rim hides one end: only 11 cm of the handle in view, or the head and 4 cm of the
+    handle. The overall size no longer tells (a spoon's handle is as wide as a knife's head); the
+    width slice by slice does, and how long each width goes on (a knife's head is 6 cm long)."""
+    L = UTENSILS[label][0]
+    head_start = L / 2 - 0.3 * L
+    seen = (head_start - 0.115, head_start - 0.005) if part == "handle" else (head_start - 0.04, 1.0)
+    image, on = _scene(label, 1.1, seed=7, seen=seen)
+    m = measure(image, _box(on))
+    assert m is not None and len(m.profile) >= 5
+    likes = {n: likelihood(m, tuple(SIZES[NAMES.index(n)]), PARTS[n]) for n in UTENSILS}
+    assert max(likes, key=likes.get) == label, likes
+    assert sorted(likes.values())[-2] < 0.5 * likes[label]
+
+
+def test_a_profile_wider_than_every_part_or_longer_than_a_head_is_unlikely() -> None:
+    spoon, knife = PARTS["spoon"], PARTS["knife"]
+    handle = (0.0,) + (0.92 * 0.021,) * 10 + (0.0,)  # ten slices as wide as a spoon's handle (+ the two end slices)
+    assert profile_likelihood(handle, spoon) > 0.9
+    assert profile_likelihood(handle, knife) < 0.1 * profile_likelihood(handle, spoon)  # a knife's head is 6 cm long
+    assert profile_likelihood((0.0, 0.01, 0.0), spoon) == 1.0  # too short to say anything
 
 
 def test_decoding_gives_a_place_scored_as_some_cutlery_to_the_class_the_depth_says() -> None:
@@ -105,3 +143,29 @@ def test_without_depth_or_pose_the_check_stands_aside() -> None:
     assert usable(image)
     assert not usable(RGBDImage(image.rgb, np.full((480, 640), np.nan, np.float32), K, image.pose))
     assert not usable(RGBDImage(image.rgb, image.depth, K, np.eye(4)))  # a bare PNG's pose
+
+
+def test_a_box_standing_against_the_wall_behind_a_counter_is_measured_over_the_counter_only() -> None:
+    """A 20 cm tall box 1 cm in front of the wall at a counter's back: its side face runs into the
+    wall without a depth jump, so what stands above the counter reaches past the region looked at;
+    only what stands over the counter (nearer than its far edge) is the box."""
+    top, wall = 0.90, 0.60  # counter top height; the wall's x (the counter's back edge)
+    lo, hi = np.array([wall - 0.06, -0.075, top]), np.array([wall - 0.01, 0.075, top + 0.20])  # 5 x 15 x 20 cm
+    eye = np.array([-0.15, -0.25, 1.02])
+    T = _look_at(eye, np.array([wall - 0.03, 0.0, top + 0.08]))
+    v, u = np.mgrid[0:480, 0:640].astype(float)
+    d = np.stack([(u - K.cx) / K.fx, (v - K.cy) / K.fy, np.ones_like(u)], -1) @ T[:3, :3].T
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t_wall = np.where(d[..., 0] > 0, (wall - eye[0]) / d[..., 0], np.inf)
+        t_top = np.where(d[..., 2] < 0, (top - eye[2]) / d[..., 2], np.inf)
+        t_top = np.where(eye[0] + t_top * d[..., 0] <= wall, t_top, np.inf)
+        t0, t1 = (lo - eye) / d, (hi - eye) / d
+        near, far = np.minimum(t0, t1).max(-1), np.maximum(t0, t1).min(-1)
+    t_box = np.where((near <= far) & (near > 0), near, np.inf)
+    depth = np.minimum(np.minimum(t_wall, t_top), t_box).astype(np.float32)  # optical z: the ray's z component is 1
+    depth += np.random.default_rng(5).normal(0, 0.0008, depth.shape).astype(np.float32)
+    on = np.isfinite(t_box) & (t_box <= np.minimum(t_wall, t_top))
+    m = measure(RGBDImage(np.full((480, 640, 3), 128, np.uint8), depth, K, T), _box(on))
+    assert m is not None
+    assert m.height == pytest.approx(0.20, abs=0.01)
+    assert m.length < 0.17  # the box's own faces, not the wall beside it

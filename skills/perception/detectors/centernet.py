@@ -54,11 +54,13 @@ def decode_centernet(maps: np.ndarray, names: list[str], stride: int, score_thre
 
 def decode_checked(maps: np.ndarray, names: list[str], sizes: np.ndarray, image: RGBDImage, stride: int,
                    score_threshold: float, top_k: int = 50, scale: tuple[float, float] = (1.0, 1.0),
-                   max_measured: int = 24, siblings: list[np.ndarray] = ()) -> list[tuple[str, float, tuple[float, float, float, float]]]:
+                   max_measured: int = 24, siblings: list[np.ndarray] = (),
+                   profiles: list[list[tuple[float, float]] | None] | None = None) -> list[tuple[str, float, tuple[float, float, float, float]]]:
     """:func:`decode_centernet` with the size check (:mod:`.sizecheck`): at each place a class peaks,
     the depth image's measurement of the box re-weighs every class's score by how well it fits that
     class's geometry (``sizes``: C x 3, footprint length, width and height; ``siblings``: index arrays
-    of classes only size tells apart), a flat object's box becomes its measured pixels, and per-class
+    of classes only size tells apart; ``profiles``: per class, the ``(length, width)`` of its parts
+    along its length, or None), a flat object's box becomes its measured pixels, and per-class
     NMS (IoU 0.5) merges what neighbouring cells found."""
     c = len(names)
     cls, ys, xs, scores, local = _peaks(maps[:c], score_threshold, top_k)
@@ -74,7 +76,7 @@ def decode_checked(maps: np.ndarray, names: list[str], sizes: np.ndarray, image:
             done.add((y, x))
             m = measure(image, box)
             if m is not None:
-                likes = np.array([likelihood(m, tuple(g)) for g in sizes])
+                likes = np.array([likelihood(m, tuple(g), profiles[j] if profiles else None) for j, g in enumerate(sizes)])
                 post = reweigh(v, likes, siblings)
         if post is None:
             if s >= score_threshold:
@@ -136,6 +138,8 @@ class CenterNetDetector:
                       if size_check and all(n in sizes for n in self.names) else None)
         index = {n: i for i, n in enumerate(self.names)}
         self.siblings = [np.array([index[n] for n in g if n in index]) for g in meta.get("siblings") or []]
+        profiles = meta.get("profiles") or {}
+        self.profiles = [[tuple(p) for p in profiles[n]] if n in profiles else None for n in self.names]
         self.score_threshold = float(score_threshold)
         self.camera = camera
         self._net = cv2.dnn.readNetFromONNX(str(model))
@@ -162,7 +166,7 @@ class CenterNetDetector:
         maps = self.forward(rgb)
         if self.sizes is not None and usable(image):
             found = decode_checked(maps, self.names, self.sizes, image, self.stride, self.score_threshold, scale=scale,
-                                   siblings=self.siblings)
+                                   siblings=self.siblings, profiles=self.profiles)
         else:
             found = decode_centernet(maps, self.names, self.stride, self.score_threshold, scale=scale)
         return [Detection(label=label, score=min(1.0, score), box=box, camera=self.camera, stamp=image.stamp, detector=self.name)

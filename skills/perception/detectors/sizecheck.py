@@ -34,6 +34,7 @@ MIN_ABOVE = 0.004  # m: a pixel this far above the support belongs to something 
 FLAT = 0.03  # m: a thing this flat is boxed by its measured pixels (its box the loosest the network makes)
 LOW = 0.05  # m: things up to this tall show their whole footprint from the head camera's height
 LENGTH_BIAS, WIDTH_BIAS = 0.985, 0.92  # measured / true footprint (percentile extents; edge pixels within 4 mm lost)
+BIN = 0.01  # m: a flat thing's width profile is measured in slices this long
 
 
 @dataclass(frozen=True)
@@ -45,6 +46,9 @@ class Measurement:
     width: float
     box: tuple[float, float, float, float]
     points: int
+    profile: tuple[float, ...] = ()
+    """A flat thing's width (m) in each :data:`BIN` along its length, end to end: where a utensil's
+    head is (wider) and where its handle (narrower)."""
 
 
 def usable(image: RGBDImage) -> bool:
@@ -62,7 +66,12 @@ def measure(image: RGBDImage, box: tuple[float, float, float, float], margin: fl
     put on one end of a knife) is measured again over its whole extent."""
     m, cut = _measure(image, box, margin, max_points)
     if m is not None and cut and m.height > FLAT:
-        return None  # what stands there reaches past the region looked at: joined to something bigger
+        # what stands there reaches past the region looked at: a box standing against the wall behind
+        # a counter (its side face runs into the wall without a depth jump), or something bigger.
+        # Only what stands over the support counts then: nothing beyond its far edge.
+        m, cut = _measure(image, box, margin, max_points, over_support=True)
+        if m is None or cut:
+            return None
     if m is not None and cut and m.height <= FLAT:
         x0, y0, x1, y1 = m.box
         pad = 0.5 * max(x1 - x0, y1 - y0) + 8
@@ -73,7 +82,8 @@ def measure(image: RGBDImage, box: tuple[float, float, float, float], margin: fl
 
 
 def _measure(image: RGBDImage, box: tuple[float, float, float, float], margin: float, max_points: int,
-             centre: tuple[float, float, float, float] | None = None, cover: float = 0.08) -> tuple[Measurement | None, bool]:
+             centre: tuple[float, float, float, float] | None = None, cover: float = 0.08,
+             over_support: bool = False) -> tuple[Measurement | None, bool]:
     depth, K, T = image.depth, image.intrinsics, image.pose
     H, W = depth.shape
     x0, y0, x1, y1 = box
@@ -103,6 +113,22 @@ def _measure(image: RGBDImage, box: tuple[float, float, float, float], margin: f
     if support is None:
         return None, False
     above = ok & (hz > support + MIN_ABOVE) & (hz < support + 0.6)
+    if over_support:
+        # horizontal distance from the camera along its heading; the support's far edge (a counter's
+        # back, against the wall) bounds what can stand on it
+        fx, fy = R[0, 2], R[1, 2]
+        norm = math.hypot(fx, fy)
+        if norm < 0.1:
+            return None, False  # looking straight down: no far edge to speak of
+        ahead = ((R[0, 0] * fx + R[1, 0] * fy) * xc + (R[0, 1] * fx + R[1, 1] * fy) * yc
+                 + (R[0, 2] * fx + R[1, 2] * fy) * zz) / norm
+        side = ((R[0, 0] * fy - R[1, 0] * fx) * xc + (R[0, 1] * fy - R[1, 1] * fx) * yc
+                + (R[0, 2] * fy - R[1, 2] * fx) * zz) / norm
+        level = ok & (np.abs(hz - support) < 0.006)
+        if level.sum() < 15:
+            return None, False
+        hs, ha = _far_edge(side[level], ahead[level])
+        above &= ahead < np.interp(side, hs, ha) - 0.01
     # cut the mask where the depth jumps (a shelf's edge, the sink's rim in front of the basin)
     jump = 0.01 + 0.01 * zz
     edge = np.zeros_like(above)
@@ -141,12 +167,39 @@ def _measure(image: RGBDImage, box: tuple[float, float, float, float], margin: f
     a1, a99 = np.percentile(a, (1, 99))
     b2, b98 = np.percentile(b, (2, 98))
     length, width = float(a99 - a1), float(b98 - b2)
+    profile: tuple[float, ...] = ()
+    if height <= FLAT:
+        k = np.floor((a - a1) / BIN).astype(np.int64)
+        keep = (a >= a1) & (a <= a99)
+        prof = []
+        for i in range(int(k[keep].max(initial=-1)) + 1):
+            bi = b[keep & (k == i)]
+            prof.append(float(np.percentile(bi, 95) - np.percentile(bi, 5)) if len(bi) >= 6 else float("nan"))
+        profile = tuple(prof)
     rows, cols = np.nonzero(comp)
     tight = (float(ex0 + step * cols.min()), float(ey0 + step * rows.min()),
              float(min(W, ex0 + step * (cols.max() + 1))), float(min(H, ey0 + step * (rows.max() + 1))))
     cut = bool(rows.min() == 0 and ey0 > 0 or cols.min() == 0 and ex0 > 0
                or rows.max() == gh - 1 and ey1 < H or cols.max() == gw - 1 and ex1 < W)
-    return Measurement(height, length, width, tight, int(comp.sum())), cut
+    return Measurement(height, length, width, tight, int(comp.sum()), profile), cut
+
+
+def _far_edge(side: np.ndarray, ahead: np.ndarray, slot: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
+    """The support's far edge across the view, as the vertices ``(side, ahead)`` (camera-heading
+    coordinates, m) of the upper hull of the farthest support point in each 2 cm slot: a straight back
+    edge seen at a slant stays straight, and the slots where the object hides the support's back
+    (their farthest point is in front of it) fall under the hull that spans them."""
+    k = np.floor((side - side.min()) / slot).astype(np.int64)
+    order = np.lexsort((ahead, k))
+    last = np.append(np.nonzero(np.diff(k[order]))[0], len(order) - 1)
+    hull: list[tuple[float, float]] = []
+    for p in zip(side[order][last].tolist(), ahead[order][last].tolist(), strict=True):
+        while len(hull) >= 2 and ((hull[-1][0] - hull[-2][0]) * (p[1] - hull[-2][1])
+                                  - (hull[-1][1] - hull[-2][1]) * (p[0] - hull[-2][0])) >= 0:
+            hull.pop()
+        hull.append(p)
+    h = np.array(hull)
+    return h[:, 0], h[:, 1]
 
 
 def _support(heights: np.ndarray, middle: float) -> float | None:
@@ -167,7 +220,7 @@ def _support(heights: np.ndarray, middle: float) -> float | None:
     return None
 
 
-def likelihood(m: Measurement, size: tuple[float, float, float]) -> float:
+def likelihood(m: Measurement, size: tuple[float, float, float], parts: list[tuple[float, float]] | None = None) -> float:
     """How well a measurement fits a class of footprint ``size[0] x size[1]`` (length >= width) and
     height ``size[2]``. Height always; the footprint only for low things, whose whole top is in view.
     Each is one-sided: part of a thing can be hidden (the rim of the sink covers a knife's end, the
@@ -183,7 +236,36 @@ def likelihood(m: Measurement, size: tuple[float, float, float]) -> float:
         # a long thin thing seen whole (its full length) is as wide as it is; seen in part, it may be narrower
         whole = length >= 3 * width and m.length >= 0.9 * LENGTH_BIAS * length
         like *= _side(m.width - WIDTH_BIAS * width, 0.001 + 0.02 * width, (0.001 + 0.03 * width) if whole else (0.004 + 0.1 * width))
+        if parts and m.profile:
+            like *= profile_likelihood(m.profile, parts)
     return max(like, 1e-9)
+
+
+PROFILE_SIGMA = 0.0015  # m: a slice's measured width scatters about 1 mm (depth edges at 0.8 m, 1.4 mm pixels)
+
+
+def profile_likelihood(profile: tuple[float, ...], parts: list[tuple[float, float]]) -> float:
+    """How well a flat thing's width profile (:attr:`Measurement.profile`) fits a class made of
+    ``parts`` along its length (``(length, width)``: a utensil's handle and head). Spoon, fork and
+    knife share one shape in three sizes: handles 21, 18 and 12 mm wide, heads 35, 30 and 20 mm, so
+    even a utensil the sink's rim half hides shows which it is: every slice seen must be as wide as
+    one of the class's parts, and no part can be seen longer than it is. The end slices (cut short)
+    are left out; a slice is capped at three sigmas (one across the step from handle to head)."""
+    w = np.array([x for x in profile[1:-1] if math.isfinite(x)])
+    if len(w) < 3:
+        return 1.0
+    targets = WIDTH_BIAS * np.array([p[1] for p in parts])
+    r = np.abs(w[:, None] - targets[None, :])
+    nearest = np.argmin(r, axis=1)
+    cost = float(np.mean(np.minimum((r.min(axis=1) / PROFILE_SIGMA) ** 2, 9.0)))
+    for j, (length, _) in enumerate(parts):
+        over = max(0.0, float(np.sum(nearest == j)) * BIN - length - BIN)
+        cost += (over / 0.01) ** 2
+    return math.exp(-0.5 * PROFILE_EFFECTIVE * cost)
+
+
+PROFILE_EFFECTIVE = 4.0
+"""Independent slices a profile is worth: neighbouring slices share their depth noise and edges."""
 
 
 def _side(d: float, above: float, below: float) -> float:

@@ -215,7 +215,7 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
     seconds = time.monotonic() - start
     torch.save(model.state_dict(), str(Path(out).with_suffix(".pt")))
     meta = yaml.safe_load(Path(data_yaml).read_text())
-    export(model, out, names, sizes=meta.get("sizes"), siblings=meta.get("siblings"))
+    export(model, out, names, sizes=meta.get("sizes"), siblings=meta.get("siblings"), profiles=meta.get("profiles"))
     return {"steps": step, "crops": seen, "seconds": seconds, "loss": ema, "classes": n_classes, "images": len(samples),
             "bytes": Path(out).stat().st_size}
 
@@ -242,7 +242,7 @@ def _loss(torch, y, n_classes, heat, ind, size, off, mask, weight=None):  # type
 
 
 def export(model, out: Path, names: list[str], sizes: dict | None = None,  # type: ignore[no-untyped-def]
-           siblings: list | None = None) -> None:
+           siblings: list | None = None, profiles: dict | None = None) -> None:
     """ONNX (opset 13, fixed 1x3x240x320 input: cv2.dnn runs fixed shapes fastest) + names YAML, with
     the classes' geometry and size siblings from the data set (``dataset build`` writes them) for
     the detector's size check."""
@@ -259,4 +259,6 @@ def export(model, out: Path, names: list[str], sizes: dict | None = None,  # typ
         meta["sizes"] = {n: list(sizes[n]) for n in names if n in sizes}
     if siblings:
         meta["siblings"] = [list(g) for g in siblings]
+    if profiles:
+        meta["profiles"] = {n: [list(p) for p in profiles[n]] for n in names if n in profiles}
     (out.with_suffix(".yaml")).write_text(yaml.safe_dump(meta, sort_keys=False, default_flow_style=None))

@@ -35,3 +35,13 @@ siblings:
 - [orange juice, cereal]
 - [crisps, sponge]
 - [spoon, fork, knife]
+profiles:
+  spoon:
+  - [0.119, 0.021]
+  - [0.051, 0.035]
+  fork:
+  - [0.126, 0.018]
+  - [0.054, 0.03]
+  knife:
+  - [0.14, 0.012]
+  - [0.06, 0.02]
