@@ -17,6 +17,14 @@ from sim.parts.body import Body
 from sim.parts.joints import _min_jerk
 
 
+LOCK_SQUEEZE = 0.02
+"""How far past the angle where the hold engaged the HSR's fingers are still driven (rad)."""
+
+
+LOSS_GRACE = 0.1
+"""How long (s) the HSR's fingers stay put after a held object's touch is lost, before they close on."""
+
+
 class SimGripper:
     """Fingers under position control; a contact-gated hold keeps a squeezed object (HAL ``Gripper``)."""
 
@@ -36,6 +44,9 @@ class SimGripper:
         self.t0, self.T = 0.0, 0.05
         self.closing = False
         self.hold: tuple[int, int] | None = None  # (object body, constraint id)
+        self.lock: float | None = None
+        self.lost_since: float | None = None
+        """While a hold lasts, the finger angle the fingers are driven no further than (HSR)."""
         self.empty_check = False
 
     def _angle(self) -> float:
@@ -64,6 +75,8 @@ class SimGripper:
         self.empty_check = False
         if not self.closing:
             self._release()
+        elif self.lock is not None:
+            self.lock = self._squeeze_angle()  # a new squeeze on a held object (apply_force after a position close)
         self.handle = ActionHandle("gripper")
 
     def get_distance(self) -> float:
@@ -124,7 +137,16 @@ class SimGripper:
         contacts = self.r.pc.getContactPoints(bodyA=self.r.body, bodyB=body)
         return all(any(c[3] in links and abs(float(np.dot(c[7], u))) > 0.5 for c in contacts) for links in self.fingers)
 
-    def _release(self) -> None:
+    def _squeeze_angle(self) -> float:
+        """Where the HSR's fingers on a held object are driven to: a little past where they touch it
+        under an effort (``apply_force``), right there under a position command (at the joints' 100
+        N m, 0.02 rad further squirted a spoon out upwards)."""
+        return self.model.open_angle_for(self.get_distance()) - (LOCK_SQUEEZE if self.effort is not None else 0.0)
+
+    def _release(self, keep_lock: bool = False) -> None:
+        if not keep_lock:
+            self.lock = None
+            self.lost_since = None
         if self.hold is not None:
             self.r.pc.removeConstraint(self.hold[1])
             self.hold = None
@@ -141,6 +163,8 @@ class SimGripper:
     def control(self, t: float) -> None:
         s = _min_jerk((t - self.t0) / self.T)
         angle = self.start_angle + s * (self.target_angle - self.start_angle)
+        if self.lock is not None:
+            angle = max(angle, self.lock)
         targets = self.model.joint_targets(angle)
         force = 100.0 if self.effort is None else max(self.effort * 0.1, 0.3)
         if self.model.kind != "hsr_hand":
@@ -152,9 +176,23 @@ class SimGripper:
         # (held, a spoon turns in the fingers and its contact normals tilt: that is no release)
         obj = self._squeezed(sides=self.hold is None) if (self.closing or self.hold is not None) else None
         if self.hold is not None and obj != self.hold[0]:
-            self._release()  # contact lost: the hold ends with it
+            # contact lost: the hold ends with it; the fingers stay where they were for
+            # LOSS_GRACE and take it again if it is still between them (the HSR's hand turning
+            # from pointing down to carrying lost a fork's touch for a step; the fingers shut on
+            # the handle to 3 mm and read 'slipped out' with the fork in the hand)
+            self._release(keep_lock=True)
+            self.lost_since = t
+        if self.lost_since is not None and self.hold is None and t - self.lost_since >= LOSS_GRACE:
+            self.lock = self.lost_since = None  # the fingers close on: the hand is empty
         if obj is not None and self.hold is None and self.closing and self._can_carry(obj):
             self.hold = (obj, self.r.attach(self.palm, obj))
+            self.lost_since = None
+            if self.model.kind == "hsr_hand":
+                # a real hand's fingers stop where the object stops them and press with the
+                # effort; PyBullet's soft multibody contacts let the HSR's light pads sink on
+                # into a chocolate bar (3 mm a step, under 5 N) until it squirted out: driven no
+                # further than a little past where the squeeze began
+                self.lock = self._squeeze_angle()
         if self.handle is not None and not self.handle.done and t >= self.t0 + self.T:
             if self.closing and obj is not None:
                 self.handle.succeed()

@@ -148,6 +148,8 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
             if not robot.suction.pressure_sensor:
                 await body.wait(robot.suction.command(False), 2.0)
                 return await _abort(sk, body, grip, "no vacuum built up on the nozzle")
+        elif _arc_hand(body):
+            await unload(body)
         else:
             await body.shift([0.0, 0.0, p.ease_off + _swing(body, grip)], speed=0.02)
     elif grip.base_advance:
@@ -173,6 +175,9 @@ async def execute(sk, body: Body, grip: Grip) -> Result:  # type: ignore[no-unty
     tip_at = to_map(body.base_pose(), body.tip())
     sk.ctx.log(f"grasp: tip at {[round(float(v), 3) for v in tip_at]}, aimed at {[round(float(v), 3) for v in grip.tip]}")
     if not suction:
+        if grip.vertical and _arc_hand(body):
+            closed = await close_riding(sk, body, grip.width)
+            sk.ctx.log(f"grasp: riding close {closed}")
         await body.close_hand()
         await sk.sleep(0.3)
         gap = body.gap()
@@ -249,6 +254,76 @@ def _swing(body: Body, grip: Grip) -> float:
     return max(0.0, float(spec.proximal_length) * (math.cos(q_shut) - math.cos(q_open)))
 
 
+RIDE = 0.001
+"""How far above the support the finger ends stay while a hand from above closes (m)."""
+UNLOAD_N = 1.0
+"""Wrist force under which the finger ends no longer press on the support (N)."""
+CLOSE_STEP = 0.004
+"""Finger-gap step of the riding close (m): the finger ends drop at most ``tan q`` x half of it
+between the palm's rise and the fingers' step (1.3 mm from a 8 cm opening)."""
+FINE_STEP = 0.0015
+FINE_FROM = 0.008
+"""Finer steps from this much over the perceived width (m)."""
+STALL_GAP = 0.0006
+"""The fingers stopped on the object when the gap stays this much over the step's aim (m); in
+free air they lag it by 0.2-0.4 mm."""
+
+
+def _arc_hand(body: Body) -> bool:
+    """A hand whose finger ends move along the palm's axis as it closes (the HSR's, whose proximal
+    links turn about the palm): a grasp from above has to ride it (:func:`close_riding`)."""
+    spec = getattr(body.desc.gripper, "spec", None)
+    return spec is not None and spec.kind == "hsr_hand" and bool(spec.proximal_length)
+
+
+def finger_reach(body: Body, open_angle: float) -> float:
+    """How far the finger ends reach out along the palm axis at ``open_angle``, by the FK of the
+    finger joints (to a constant): the proximal link (length L) turns by q about the palm and the
+    distal pad keeps its orientation (it turns by -q, the mimic rule), so the ends sit at L cos q."""
+    return float(body.desc.gripper.spec.proximal_length) * math.cos(open_angle)
+
+
+async def unload(body: Body) -> str:
+    """After the descent guard the finger ends press on the support: the hand rises until the wrist
+    no longer feels it (the paper's push-down is an impedance; this is its contact point), then
+    ``RIDE`` more. Returns how the rise ended."""
+    r = await body.shift([0.0, 0.0, 0.015], speed=0.01, guard=lambda: float(np.linalg.norm(body.force())) < UNLOAD_N)
+    await body.shift([0.0, 0.0, RIDE], speed=0.01)
+    return r
+
+
+async def close_riding(sk, body: Body, width: float = 0.0) -> str:  # type: ignore[no-untyped-def]
+    """Close a hand from above with its finger ends riding just over the support: each step the
+    palm first rises by what the fingers' arc will bring their ends down (:func:`finger_reach`
+    of the step's angle less the measured one), then the fingers close one ``CLOSE_STEP``; ends
+    when they stop on the object (``"stalled"``, the gap held open) or meet (``"closed"``). Within
+    ``FINE_FROM`` of the object's perceived ``width`` (and all the way for a hand opened fully) the
+    steps are ``FINE_STEP``: a position step goes through whatever is in its way, so the step that
+    meets the object may press into it by no more than that.
+    Before, the hand closed in one go after rising by the arc's estimate to the perceived width:
+    the ends swung 26-30 N into the table and the fingers stalled on it, short of the object."""
+    g = body.desc.gripper
+    lo = g.command_range[0]
+    q = g.open_angle_for(body.gap())
+    for _ in range(40):
+        now = body.gap()
+        aim = now - (CLOSE_STEP if width > 0.0 and now > width + FINE_FROM else FINE_STEP)
+        q_next = max(g.open_angle_for(aim), lo)
+        if q_next >= q - 1e-4 and aim > g.opening(lo):
+            q_next = q - 0.02
+        rise = finger_reach(body, q_next) - finger_reach(body, q)
+        if rise > 2e-4:
+            await body.shift([0.0, 0.0, rise], speed=0.03)
+        await body.wait(body.robot.gripper.command(q_next, 0.12), 1.5)
+        gap = body.gap()
+        if gap > aim + STALL_GAP:
+            return "stalled"
+        q = g.open_angle_for(gap)
+        if q_next <= 0.0:  # past parallel the ends rise again: nothing between them
+            return "closed"
+    return "steps"
+
+
 def _tip_error(body: Body, tip_map: np.ndarray) -> float:
     return float(np.linalg.norm(to_map(body.base_pose(), body.tip()) - tip_map))
 
@@ -287,8 +362,15 @@ async def retreat(sk, body: Body, grip: Grip) -> str:  # type: ignore[no-untyped
         r = await body.line(pose(T[:3, :3], T[:3, 3] + back), speed=0.1)
         if r == "unreachable":
             r = "done"
-        await body.base_rel(-0.15, timeout=8.0)
+        # from above the hand reached further in over the support; folded to the carrying pose
+        # (HSR: 0.67 m) 15 cm back it came down on the table and pressed the held chocolate
+        # bar into it until the fingers gave (bench high_vertical seed 4)
+        await body.base_rel(-(VERTICAL_BACK if grip.vertical else 0.15), timeout=8.0)
     return await carry(sk, body)
+
+
+VERTICAL_BACK = 0.30
+"""How far the base backs off after a grasp from above before the arm folds to carry (m)."""
 
 
 async def carry(sk, body: Body) -> str:  # type: ignore[no-untyped-def]

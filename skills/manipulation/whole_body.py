@@ -546,6 +546,12 @@ class OpenFridge(ManipulationSkill):
                 continue
             ang = await look_at_leaf(self, body, frame, hinge, None)
             self.ctx.log(f"open_fridge: the door is {math.degrees(ang) if ang is not None else float('nan'):.0f} deg open by the camera")
+            need = min(math.radians(OPEN_DEG), arc - math.radians(10.0))
+            if not sweep and ang is not None and math.radians(20) < ang < need:
+                # held to the arc, the leaf sprang back short of open (a lab door at 52-56 deg
+                # was called open): push on with the sweep rather than call it open
+                self.ctx.log(f"open_fridge: {math.degrees(ang):.0f} deg is short of {math.degrees(need):.0f}; sweeping it on")
+                sweep = True
             if sweep and ang is not None and ang > math.radians(20):
                 # 4.4.3: "additional arm sweep motions to fully open the refrigerator door"
                 r2 = await sweep_open(self, body, frame, hinge, ang, math.radians(self.params.arc_deg))
@@ -568,10 +574,16 @@ class OpenFridge(ManipulationSkill):
             if ang < arc - math.radians(20):
                 return self.fail("grasp_failed", f"the handle left the hand at {math.degrees(ang):.0f} of {deg:.0f} deg "
                                                  f"({'let go' if not still else r})")
+            if ang < min(math.radians(OPEN_DEG), math.radians(self.params.arc_deg) - math.radians(10.0)):
+                return self.fail("door_stuck", f"the {frame.name}'s door is only {math.degrees(ang):.0f} deg open "
+                                               f"(open is {OPEN_DEG:.0f})")
             return SUCCEEDED
         return self.fail(FAILED, "no attempt left")
 
 
+OPEN_DEG = 62.0
+"""A refrigerator door is open from this angle by the camera (deg): the acceptance wants more than
+60 by the world's truth, and the leaf's angle from depth is good to a degree or two."""
 SWEEP_FROM_DEG = 30.0
 """The least the handle is held open to (deg) before the sweep: the hand must get in behind the
 leaf's free edge."""

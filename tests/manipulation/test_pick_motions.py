@@ -28,6 +28,7 @@ def _near_hand(b: SimBackend, name: str) -> float:
 
 @pytest.mark.parametrize(("motion", "robot", "seed"), [
     ("high_vertical", "msr1", 1),      # a spoon from above, force-guarded push-down
+    ("high_vertical", "hsr", 2),       # a chocolate bar from above: the finger ends ride the table as they close
     ("medium_straight", "msr1", 1),    # stretched arm, the base advances under the wrist's guard
     ("low_horizontal", "hsr", 1),      # flip, grasp, unflip on a low table
     ("low_vertical", "hsr", 1),        # an apple on the floor from above
