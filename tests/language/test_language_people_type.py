@@ -77,7 +77,8 @@ def test_people_type_golden(apartment, golden):
 
 @pytest.mark.parametrize(("sentence", "kind"), [
     ("describe the person at the desk", "describePrsAtBeac"), ("describe the person at the desk to me", "describePrsAtBeac"),
-    ("describe to me the person at the coat rack", "describePrsAtBeac"), ("describe the objects on the desk", "describeObjOnPlcmt")])
+    ("describe to me the person at the coat rack", "describePrsAtBeac"), ("describe the objects on the desk", "describeObjOnPlcmt"),
+    ("tell me how the person at the desk looks like", "describePrsAtBeac")])
 def test_describe_a_person_without_a_posture_is_a_person(apartment, sentence, kind):
     """It parsed (by the fallback) as describing the desk's objects: the grammar wanted a posture."""
     u = apartment.understand(sentence)
