@@ -144,6 +144,7 @@ def _run(job: dict, staged: Path, st: Any, tasks: list[Any]) -> dict:
             pbp.seat = 0.01
             (x, y, _z), orn = backend.pc.getBasePositionAndOrientation(pbp.body)
             backend.pc.resetBasePositionAndOrientation(pbp.body, (x, y, base_height(pbp.spec, 0.01)), orn)
+    backend.agents.operator.update(st.operator)  # the referee answers as the operator ("where is Jamie?")
     try:
         truth = Truth(backend, st.data)
         queue = TaskQueue(task_factory(default_tasks_dir()), tasks, policy="abort-rest", name="command")

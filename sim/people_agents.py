@@ -72,6 +72,9 @@ class PeopleAgents:
         self.agents: dict[str, PersonAgent] = {
             n: PersonAgent(n, wants=rng.choice(drinks), question=rng.choice(qs)) for n in backend.world.people}
         self._rng = random.Random(seed + 7)
+        # what the operator (the referee, standing at the robot's start) answers: a question's words
+        # -> the reply ("where is jamie" -> "Jamie is at the desk."), set by the episode's staging
+        self.operator: dict[str, str] = {}
         self._last_robot: tuple[float, float] | None = None
         self._still = 0.0
         backend.robot.speech.listeners.append(self.hear)
@@ -124,7 +127,16 @@ class PeopleAgents:
         self.b.robot.speech.hear(text, delay)
 
     def hear(self, t_end: float, text: str) -> None:
-        """The robot said ``text`` (it ends at ``t_end``): the nearest person reacts."""
+        """The robot said ``text`` (it ends at ``t_end``): the operator answers what the episode
+        gave them to answer, when the robot asks it by them; else the nearest person reacts."""
+        low = text.lower()
+        if self.operator:
+            sx, sy = self.b.spec.geometry.robot_start[:2]
+            rx, ry = self._robot_xy()
+            reply = next((r for q, r in self.operator.items() if q in low), None)
+            if reply is not None and math.hypot(rx - sx, ry - sy) < EARSHOT:
+                self.b.robot.speech.hear(reply, max(0.0, t_end - self.b.time) + REPLY_DELAY)
+                return
         name = self.nearest()
         if name is None:
             return

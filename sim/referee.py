@@ -67,6 +67,9 @@ class Stage:
         # the command names ("meet Robin at the coat rack then locate them in the living room"): the
         # referee moves them when that task starts, as one asks a volunteer to go there
         self.moves: list[tuple[int, str, list[float]]] = []
+        # what the operator answers when asked ("where is jamie" -> "Jamie is at the desk."): the
+        # 2019 incomplete commands ask them ("Follow Jamie": where is Jamie?)
+        self.operator: dict[str, str] = {}
 
     def write(self, folder: Path) -> Path:
         path = folder / f"{self.source.stem}.yaml"  # same stem: the world's map is found by it
@@ -183,9 +186,14 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
                 d["placements"] = [q for q in d.get("placements", []) if q.get("object") != name]
                 d["placements"].append({"object": name, "location": spot})
                 st.objects[name] = spot
+        if kind == "ask" and args.get("person") == "operator" and str(args.get("question", "")).lower().startswith("where is "):
+            place_of["asked"] = str(args["question"]).lower().rstrip("?")
         if kind in ("find_person", "guide", "follow") and kind == "find_person":
             name = args.get("name")
             where = args.get("where") if isinstance(args.get("where"), str) else place_of.get("last")
+            if _ref(where) and place_of.get("asked") and name:  # the operator says where: a place the referee picks
+                where = rng.choice(sorted(n for n in locs if furn.get(n, {}).get("approach")))
+                st.operator[place_of.pop("asked")] = f"{name} is at the {where}."
             if where is None or args.get("count") == "all":
                 continue
             if where not in locs and where not in rooms:

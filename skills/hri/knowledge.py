@@ -74,6 +74,7 @@ def talk_text(topic: str, when: _dt.datetime | None = None) -> str | None:
     return None
 
 
+_PLACE = re.compile(r"\b(?:at|in|on|by|near|beside) the ([A-Za-z][A-Za-z ]*?)[.!]*$", re.IGNORECASE)
 _NAME = re.compile(r"\b(?:my name is|i am|i'm|call me|it is|this is)\s+([A-Za-z][A-Za-z-]*)", re.IGNORECASE)
 _WANT = re.compile(r"\b(?:i would like|i'd like|i want|i'll have|bring me|give me|my favou?rite drink is|please)\s+"
                    r"(?:a |an |the |some )?([a-z][a-z ]*?)[.!]?$", re.IGNORECASE)
@@ -95,6 +96,10 @@ def read_reply(reply: str, expect: str = "any", words: list[str] | None = None) 
             return m.group(1).capitalize()
     if expect == "object":
         m = _WANT.search(reply.strip())
+        if m:
+            return m.group(1).strip()
+    if expect == "place":  # "Jamie is at the desk." -> desk
+        m = _PLACE.search(reply.strip())
         if m:
             return m.group(1).strip()
     return reply.strip().rstrip(".!")

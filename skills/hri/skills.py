@@ -120,13 +120,16 @@ def phrase_question(question: str, expect: str = "any") -> tuple[str, str]:
         return "What is your name?", "name"
     if "drink" in low or "would you like" in low or "snack" in low or "favourite" in low:
         return (q[:1].upper() + q[1:] + ("" if q.endswith("?") else "?")), ("object" if expect == "any" else expect)
+    if low.startswith("where ") and expect == "any":  # "where is Jamie": the reply names a place
+        expect = "place"
     return (q[:1].upper() + q[1:] + ("" if q.endswith(("?", ".")) else "?")), expect
 
 
 class AskParams(_P):
     question: str = Field(description="what to ask, as said")
-    expect: Literal["any", "name", "object", "yes_no"] = Field(
-        "any", description="what the reply should give: a name, an object someone wants, yes/no, or the whole reply")
+    expect: Literal["any", "name", "object", "place", "yes_no"] = Field(
+        "any", description="what the reply should give: a name, an object someone wants, a place ('at the desk'), yes/no, "
+                           "or the whole reply")
     words: list[str] = Field(default_factory=list, description="words the reply is expected to contain (arena names)")
     timeout: float = Field(12.0, gt=0, description="seconds to wait for the reply")
 

@@ -22,6 +22,7 @@ def _agents(world, at: tuple[float, float]) -> PeopleAgents:  # type: ignore[no-
     a.b = SimpleNamespace(spec=world, time=0.0, robot=SimpleNamespace(speech=SimpleNamespace(hear=lambda *_: None)))
     a.agents = {"Morgan": PersonAgent("Morgan", wants="cola", question="?")}
     a._rng = __import__("random").Random(0)
+    a.operator = {}
     a.nearest = lambda: "Morgan"  # type: ignore[method-assign]
     a.position = lambda _n: (at[0], at[1], 0.0)  # type: ignore[method-assign]
     return a
@@ -43,3 +44,16 @@ def test_a_person_walks_to_the_place_or_room_said(world, said: str, room: str, p
         f = next(f for f in world.geometry.furniture if f.name == place)
         ax, ay, _ = f.approach
         assert 0.7 < math.hypot(end[0] - ax, end[1] - ay) < 0.9  # beside its approach pose, which stays free
+
+
+def test_the_operator_answers_what_the_referee_gave_them_only_by_the_start(world) -> None:  # type: ignore[no-untyped-def]
+    heard: list[str] = []
+    a = _agents(world, (8.0, 3.0))
+    a.b.robot = SimpleNamespace(speech=SimpleNamespace(hear=lambda text, delay: heard.append(text)))
+    a.operator = {"where is jamie": "Jamie is at the desk."}
+    sx, sy, _ = world.geometry.robot_start
+    a._robot_xy = lambda: (sx, sy)  # type: ignore[method-assign]
+    a.hear(0.0, "Where is Jamie?")
+    a._robot_xy = lambda: (8.5, 3.0)  # type: ignore[method-assign]  # in the bedroom, far from the operator
+    a.hear(0.0, "Where is Jamie?")
+    assert heard == ["Jamie is at the desk."]

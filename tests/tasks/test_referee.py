@@ -191,3 +191,20 @@ def test_the_judge_follows_a_categorys_it_to_the_member_picked_and_a_give_of_not
     assert not checks["postcard handed to the operator"]["ok"]  # 3 m away, nobody holds it
     nothing = judge(truth, [Task(kind="give", args={"object": "$it", "to": "Alex"})], {}, ["succeeded"])
     assert nothing[0]["ok"] is False
+
+
+def test_an_incomplete_command_gets_its_place_from_the_operator() -> None:
+    """"Follow Jamie" (2019, incomplete): the robot asks the operator where Jamie is; the referee
+    stages Jamie at a place and answers as the operator (it was unstageable: no place '$answer')."""
+    from skills.hri.knowledge import read_reply
+    from skills.hri.skills import phrase_question
+
+    st = stage(WORLD, tasks_of("Follow Jamie"), seed=433)
+    ((question, reply),) = st.operator.items()
+    asked, expect = phrase_question("where is Jamie")
+    assert question in asked.lower() and expect == "place"
+    place = read_reply(reply, expect)
+    f = next(f for f in st.data["furniture"] if f["name"] == place)
+    jamie = st.people["Jamie"]
+    assert jamie["room"] == f["room"]
+    assert ((jamie["pose"][0] - f["approach"][0]) ** 2 + (jamie["pose"][1] - f["approach"][1]) ** 2) ** 0.5 < 2.2
