@@ -175,6 +175,10 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
             if on in furn and not is_open(on) and furn[on].get("kind") not in ("sink", "trash_bin", "bookshelf"):
                 raise Unstageable(f"nothing can be put on the {on} within reach (a {furn[on].get('kind')} "
                                   f"{furn[on].get('size', [0, 0, 0])[2]:.1f} m tall); this arena offers no placement there")
+        if kind in ("describe", "count") and isinstance(args.get("where"), str) and furn.get(args["where"], {}).get("kind") == "refrigerator":
+            # what is on its shelves is behind a door no task here opens: nothing to see, count or describe
+            raise Unstageable(f"the {args['where']}'s shelves are behind its door, which no task opens: "
+                              "not a placement this arena offers to look at")
         if kind == "describe" and args.get("category") and isinstance(args.get("where"), str) and not _ref(args["where"]):
             # "the three biggest dishes on the hallway cabinet": that many of the category are put there
             c = cats.get(args["category"])

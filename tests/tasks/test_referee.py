@@ -55,9 +55,12 @@ def test_the_named_object_is_put_on_the_reachable_part_of_an_open_placement(sent
         assert half - 0.25 <= along <= half, f"{obj} {half - along:.2f} m in from the {spot}'s front edge"
 
 
-def test_nothing_is_put_on_the_refrigerators_top() -> None:
+@pytest.mark.parametrize("sentence", ["Please grasp the cola from the bed, place it on the refrigerator",
+                                      "Tell me what is the biggest dish on the refrigerator",   # eval seed 434: nothing seen
+                                      "tell me how many snacks there are on the refrigerator"])
+def test_the_refrigerators_top_and_shelves_are_not_offered(sentence: str) -> None:
     with pytest.raises(Unstageable, match="refrigerator"):
-        stage(WORLD, tasks_of("Please grasp the cola from the bed, place it on the refrigerator"), seed=0)
+        stage(WORLD, tasks_of(sentence), seed=0)
 
 
 def test_the_named_person_stands_by_the_named_place() -> None:
