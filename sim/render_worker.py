@@ -41,6 +41,7 @@ import time
 import weakref
 from dataclasses import dataclass
 from multiprocessing.connection import Connection
+from multiprocessing.reduction import ForkingPickler
 from typing import Any
 
 import numpy as np
@@ -271,6 +272,25 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
     results.send(("closed", (time.process_time(), cost)))
 
 
+@dataclass(frozen=True)
+class _Pickled:
+    """A message already pickled (the setup), written to the pipe as it is."""
+
+    data: bytes
+
+
+def _pipe_room(fd: int) -> int:
+    """Free bytes in the pipe ``fd`` writes to (its size less what is unread); 0 if unknown."""
+    try:
+        import fcntl
+        import termios
+
+        unread = struct.unpack("i", fcntl.ioctl(fd, termios.FIONREAD, b"\0\0\0\0"))[0]
+        return int(fcntl.fcntl(fd, fcntl.F_GETPIPE_SZ)) - int(unread)
+    except (OSError, AttributeError, ImportError, ValueError):
+        return 0
+
+
 def _stream_state(sensor: Any) -> Any:
     """The state of a sensor's noise stream (read, never advanced), or None."""
     rng = getattr(sensor, "_rng", None)
@@ -338,7 +358,13 @@ class RenderWorker:
         self._done = threading.Condition(self._lock)
         self._closed = False
         self._out: queue.SimpleQueue[Any] = queue.SimpleQueue()
-        self._out.put(setup)
+        # pickled here, on the run's thread: the sender thread spent 90-120 ms of CPU on it while
+        # the run ticked (13 ms here; the world spec is thousands of small objects)
+        self._out.put(_Pickled(ForkingPickler.dumps(setup)))
+        self._send_lock = threading.Lock()
+        """Held while a message is written to the request pipe (by the sender or :meth:`_send_now`)."""
+        self._direct = False
+        """Whether :meth:`request` may write to the pipe itself (the setup has been sent)."""
         # starting a Python process takes a second or more on a loaded machine: the run goes on
         # meanwhile, its snapshots waiting in the queue
         self._sender = threading.Thread(target=self._timed, args=(self._send, "tx"), name="homebot-render-tx", daemon=True)
@@ -436,7 +462,30 @@ class RenderWorker:
                    _stream_state(self.lidar))
         with self._done:
             self.pending += 1
-        self._out.put((t, snapshot(self.pc), cam, las))
+        msg = (t, snapshot(self.pc), cam, las)
+        if not self._send_now(msg):
+            self._out.put(msg)
+
+    def _send_now(self, msg: Any) -> bool:
+        """Write a request to the pipe on this thread if that cannot block: the worker has its
+        setup, nothing waits in the sender's queue, and the pipe has room for it. Saves the
+        sender thread's wake-up per capture (its CPU and the hand-over of the interpreter lock);
+        else (False) the sender thread writes it. Two requests may reach the worker out of
+        order that way; each frame carries its own time."""
+        if not self._direct or not self._out.empty() or not self._send_lock.acquire(blocking=False):
+            return False
+        try:
+            if not self._out.empty():
+                return False
+            data = ForkingPickler.dumps(msg)
+            if _pipe_room(self._req.fileno()) < len(data) + 16:  # + the length header
+                return False
+            self._req.send_bytes(data)
+            return True
+        except (OSError, ValueError):  # the sender thread meets the same error and reports it
+            return False
+        finally:
+            self._send_lock.release()
 
     def _send(self) -> None:
         try:
@@ -447,10 +496,18 @@ class RenderWorker:
                 self.pending = 0
                 self._done.notify_all()
             return
+        with contextlib.suppress(Exception):  # room for a second or two of captures (Linux)
+            import fcntl
+
+            fcntl.fcntl(self._req.fileno(), fcntl.F_SETPIPE_SZ, 1 << 20)
         while True:
             msg = self._out.get()
             try:
-                self._req.send(msg)
+                with self._send_lock:
+                    if isinstance(msg, _Pickled):
+                        self._req.send_bytes(msg.data)
+                    else:
+                        self._req.send(msg)
             except (BrokenPipeError, OSError):
                 with self._done:
                     self.error = self.error or "the render worker stopped"
@@ -458,6 +515,7 @@ class RenderWorker:
                 return
             if msg is None:
                 return
+            self._direct = _pipe_room(self._req.fileno()) > 0  # the setup is out: requests may go direct
 
     def ready(self) -> list[Frame]:
         """The frames finished since the last call (in capture order)."""
