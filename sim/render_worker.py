@@ -344,7 +344,8 @@ class RenderWorker:
         """How the worker process was started: ``fork`` (from the zygote) or ``spawn``."""
         self.cpu: float | None = None
         self.thread_cpu: dict[str, float] = {}
-        """CPU seconds of the sender (``tx``) and receiver (``rx``) threads, once they have ended."""
+        """CPU seconds of the sender thread (``tx``) and of the reaper (``rx``: the worker's last
+        answers after :meth:`close`), once they have ended. Frames are read on the run's thread."""
         self.phases: dict[str, float] = {}
         """Once closed: the worker's CPU seconds per phase (pose, render, noise, encode, scan) and
         its counts of images and scans."""
@@ -361,6 +362,12 @@ class RenderWorker:
         # pickled here, on the run's thread: the sender thread spent 90-120 ms of CPU on it while
         # the run ticked (13 ms here; the world spec is thousands of small objects)
         self._out.put(_Pickled(ForkingPickler.dumps(setup)))
+        self._started = threading.Event()
+        """Set once the sender thread has started the worker (or failed to)."""
+        self._res_ready = threading.Event()
+        """Set once the worker's result pipe exists (the sender thread starts the worker)."""
+        self._ended = False
+        """The worker's answers have ended (its last message, an error, or the pipe closed)."""
         self._send_lock = threading.Lock()
         """Held while a message is written to the request pipe (by the sender or :meth:`_send_now`)."""
         self._direct = False
@@ -382,8 +389,7 @@ class RenderWorker:
                     self.started = "fork"
         if forked is not None:
             self.proc, self._req, self._res = forked
-            self._receiver = threading.Thread(target=self._timed, args=(self._receive, "rx"), name="homebot-render-rx", daemon=True)
-            self._receiver.start()
+            self._res_ready.set()
             return
         self.started = "spawn"
         ctx = mp.get_context("spawn")  # never fork a process that holds a GL context and threads
@@ -395,9 +401,8 @@ class RenderWorker:
         finally:
             req_r.close()
             res_w.close()
-        self._receiver = threading.Thread(target=self._timed, args=(self._receive, "rx"), name="homebot-render-rx", daemon=True)
-        self._receiver.start()
         self.proc = proc
+        self._res_ready.set()
 
     def _timed(self, body: Any, name: str) -> None:
         """Run a pipe thread's body; its CPU seconds (this process's share of the worker's cost:
@@ -410,40 +415,56 @@ class RenderWorker:
     def _alive(self) -> bool:
         return self._sender.is_alive() if self.proc is None else self.proc.is_alive()
 
-    def _receive(self) -> None:
-        while True:
-            try:
-                kind, value = self._res.recv()
-            except (EOFError, OSError):
-                with self._done:
-                    if self.pending and self.error is None:
-                        self.error = "the render worker stopped"
-                    self.pending = 0
-                    self._done.notify_all()
-                return
-            if kind == "ready":
-                bodies, self.startup_cpu, name = value
-                if bodies != self.bodies:
-                    self.error = f"the render worker's world has {bodies} bodies, the simulation {self.bodies}"
-                elif name != self.renderer_name:
-                    self.error = f"the render worker draws with {name}, the simulation with {self.renderer_name}"
-            elif kind == "error":
-                with self._done:
-                    self.error = f"the render worker failed: {value}"
-                    self.pending = 0
-                    self._done.notify_all()
-                return
-            elif kind == "frame":
-                self._frames.put(value)
-                with self._done:
-                    self.pending -= 1
-                    self._done.notify_all()
-            elif kind == "closed":
-                cpu, self.phases = value
-                self.cpu = float(cpu)
-                with contextlib.suppress(OSError):
-                    self._res.close()
-                return
+    def _pump(self, timeout: float = 0.0) -> bool:
+        """Take the worker's answers waiting on the result pipe (waiting up to ``timeout`` s for
+        the first), on the calling thread: the run's, each tick (:meth:`ready`) and in
+        :meth:`close`, then the reaper's. No receiver thread: reading a frame costs the run a few
+        tens of microseconds, a thread's wake-up and the interpreter lock's hand-over cost more.
+        False once the worker's stream has ended."""
+        if self._ended:
+            return False
+        if not self._res_ready.is_set():
+            return True
+        res = self._res
+        try:
+            wait = timeout
+            while res.poll(wait):
+                wait = 0.0
+                kind, value = res.recv()
+                if not self._handle(kind, value):
+                    self._ended = True
+                    return False
+        except (EOFError, OSError):
+            with self._done:
+                if self.pending and self.error is None:
+                    self.error = "the render worker stopped"
+                self.pending = 0
+            self._ended = True
+            return False
+        return True
+
+    def _handle(self, kind: str, value: Any) -> bool:
+        """One answer from the worker; False when it is the last one."""
+        if kind == "ready":
+            bodies, self.startup_cpu, name = value
+            if bodies != self.bodies:
+                self.error = f"the render worker's world has {bodies} bodies, the simulation {self.bodies}"
+            elif name != self.renderer_name:
+                self.error = f"the render worker draws with {name}, the simulation with {self.renderer_name}"
+        elif kind == "error":
+            with self._done:
+                self.error = f"the render worker failed: {value}"
+                self.pending = 0
+            return False
+        elif kind == "frame":
+            self._frames.put(value)
+            with self._done:
+                self.pending -= 1
+        elif kind == "closed":
+            cpu, self.phases = value
+            self.cpu = float(cpu)
+            return False
+        return True
 
     def request(self, t: float, image: bool = True, scan: bool = False) -> None:
         """Capture now (simulated time ``t``): snapshot the world, the camera's and/or the lidar's
@@ -496,6 +517,8 @@ class RenderWorker:
                 self.pending = 0
                 self._done.notify_all()
             return
+        finally:
+            self._started.set()
         with contextlib.suppress(Exception):  # room for a second or two of captures (Linux)
             import fcntl
 
@@ -518,7 +541,12 @@ class RenderWorker:
             self._direct = _pipe_room(self._req.fileno()) > 0  # the setup is out: requests may go direct
 
     def ready(self) -> list[Frame]:
-        """The frames finished since the last call (in capture order)."""
+        """The frames finished since the last call (in the order they came)."""
+        if not self._closed:
+            self._pump()
+        return self._drain()
+
+    def _drain(self) -> list[Frame]:
         out = []
         while True:
             try:
@@ -535,15 +563,22 @@ class RenderWorker:
         spend it idle. A background thread takes the figures (:attr:`cpu`, :attr:`phases`) when
         they come and makes sure the process ends (:meth:`wait_closed` waits for that;
         ``wait_exit=True`` does it here)."""
+        out: list[Frame] = []
         if not self._closed:
             self._closed = True
-            with self._done:
-                waited = 0.0
-                while self.pending > 0 and self.error is None and waited < timeout:
-                    if not self._done.wait(timeout=1.0):
-                        waited += 1.0
-                        if not self._alive():
-                            self.error = "the render worker stopped"
+            deadline = time.monotonic() + timeout
+            while self.pending > 0 and self.error is None and time.monotonic() < deadline:
+                if not self._res_ready.is_set():  # the worker is still being started
+                    if self._started.wait(timeout=0.5) and not self._res_ready.is_set():
+                        break  # it could not be (the error says why)
+                    continue
+                if not self._pump(0.5):
+                    break
+                if self.pending > 0 and not self._alive():
+                    self._pump()  # what it sent before it went
+                    if self.pending > 0 and self.error is None:
+                        self.error = "the render worker stopped"
+            out = self._drain()
             self._out.put(None)
             self._sender.join(timeout=30.0)
             if self.proc is None:  # never started: close the pipe ends it would have used
@@ -551,15 +586,18 @@ class RenderWorker:
                     if end is not None:
                         end.close()
             else:
-                self._reaper = threading.Thread(target=self._reap, name="homebot-render-reap", daemon=True)
+                self._reaper = threading.Thread(target=self._timed, args=(self._reap, "rx"),
+                                                name="homebot-render-reap", daemon=True)
                 self._reaper.start()
         if wait_exit:
             self.wait_closed()
-        return self.ready()
+        return out
 
     def _reap(self) -> None:
         """After :meth:`close`: the worker's figures, then its end (terminated if it hangs)."""
-        self._receiver.join(timeout=10.0)
+        deadline = time.monotonic() + 10.0
+        while self._pump(0.5) and time.monotonic() < deadline:
+            pass
         self.proc.join(timeout=10.0)
         if self.proc.is_alive():
             self.proc.terminate()
