@@ -188,9 +188,10 @@ def plan_approach(body: Body, grip: Grip, yaw: float, surface: Surface | None,
 
 def variants(grip: Grip, yaw: float) -> list[Grip]:
     """``grip`` and, for a hand coming from above, its relaxations: a lower start above the object
-    (the HSR's lift tops out at 1.03 m of shoulder height) and the palm pitched up to 20 degrees
+    (the HSR's lift tops out at 1.03 m of shoulder height) and the palm pitched up to 29 degrees
     off vertical about the robot's lateral axis (the HSR's wrist reaches straight down only with
-    the arm level, a 2 cm band of reach)."""
+    the arm level, a 2 cm band of reach; the MSR-1, its base 0.39 m from the edge, reaches a spoon
+    20 cm in from it only pitched 0.5 rad)."""
     if not grip.vertical:
         return [grip]
     out = []
@@ -199,7 +200,7 @@ def variants(grip: Grip, yaw: float) -> list[Grip]:
     # height) when the object's long axis is within 60 degrees of the heading
     x_now = grip.R[:, 0]
     sideways = rz(yaw) @ R_DOWN if abs(math.remainder(math.atan2(x_now[1], x_now[0]) - yaw, math.pi)) < 1.05 else None
-    for tilt in (0.0, 0.18, -0.18, 0.35, -0.35):
+    for tilt in (0.0, 0.18, -0.18, 0.35, -0.35, 0.5, -0.5):
         if tilt and sideways is None and grip.motion != "suction":
             continue  # a pitched palm closing along the heading puts one finger tip lower
         base_R = grip.R if not tilt or grip.motion == "suction" else sideways
