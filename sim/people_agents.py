@@ -51,7 +51,7 @@ class PersonAgent:
     name: str
     wants: str = "cola"
     question: str = "What is the capital of Canada?"
-    mode: str = "idle"  # idle | guided | walking
+    mode: str = "idle"  # idle | guided | walking | waiting (asked to wait mid-route: the route is kept)
     route: list[tuple[float, float]] = field(default_factory=list)
     offered_at: float | None = None
     holding: str | None = None
@@ -156,6 +156,10 @@ class PeopleAgents:
             self.say(a, a.question, delay)
         elif "follow me" in low:
             a.mode = "guided"
+        elif "wait for me" in low and a.mode == "walking":  # the follower lost them: they stop where they are
+            a.mode = "waiting"
+        elif "go on" in low and a.mode == "waiting":  # it sees them again: on along the same route
+            a.mode = "walking" if a.route else "idle"
         elif "follow you" in low:
             m = re.search(r"to the ([a-z ]+?)[.!]?$", low)
             said = m.group(1) if m else None

@@ -47,7 +47,11 @@ states:
   search:
     skill: find_person
     params: {views: 7, step_deg: 45}
-    transitions: {succeeded: track_again, not_found: catch_up_or_report}
+    transitions: {succeeded: go_on, not_found: catch_up_or_report}
+  go_on:                             # the person waited where they were asked to: on they go
+    skill: say
+    params: {text: "I see you again, ${name}. Please go on."}
+    transitions: {else: track_again}
   track_again:
     skill: follow_person
     transitions: {succeeded: into_place, else: catch_up_or_report}

@@ -99,7 +99,7 @@ def test_follow_says_when_the_person_is_lost_and_searches_on_dry() -> None:
                              {**OK, "follow_person": (["lost@5", "succeeded@5"], {})}, {"person": "Alex", "to": "kitchen"})
     assert outcome == "succeeded"
     assert said(trace) == ["I will follow you, Alex. Please walk to the kitchen.", "I lost sight of Alex. Please wait for me.",
-                           "I followed you, Alex."]
+                           "I see you again, Alex. Please go on.", "I followed you, Alex."]
 
 
 # ----------------------------------------------------------------------------- score sheets

@@ -57,3 +57,19 @@ def test_the_operator_answers_what_the_referee_gave_them_only_by_the_start(world
     a._robot_xy = lambda: (8.5, 3.0)  # type: ignore[method-assign]  # in the bedroom, far from the operator
     a.hear(0.0, "Where is Jamie?")
     assert heard == ["Jamie is at the desk."]
+
+
+def test_a_person_asked_to_wait_waits_and_goes_on_when_seen_again(world) -> None:  # type: ignore[no-untyped-def]
+    """The follower lost them ("Please wait for me."): they stop, keep their route, and walk on
+    when it says it sees them again; a person standing about is not set walking by either."""
+    a = _agents(world, (1.3, 3.0))
+    a.hear(0.0, "I will follow you, Morgan. Please walk to the hallway.")
+    route = list(a.agents["Morgan"].route)
+    a.hear(0.0, "I lost sight of Morgan. Please wait for me.")
+    assert a.agents["Morgan"].mode == "waiting" and a.agents["Morgan"].route == route
+    a.hear(0.0, "I see you again, Morgan. Please go on.")
+    assert a.agents["Morgan"].mode == "walking"
+    idle = _agents(world, (1.3, 3.0))
+    idle.hear(0.0, "Please wait for me.")
+    idle.hear(0.0, "Please go on.")
+    assert idle.agents["Morgan"].mode == "idle"
