@@ -254,7 +254,7 @@ def _swing(body: Body, grip: Grip) -> float:
     return max(0.0, float(spec.proximal_length) * (math.cos(q_shut) - math.cos(q_open)))
 
 
-RIDE = 0.001
+RIDE = 0.0015
 """How far above the support the finger ends stay while a hand from above closes (m)."""
 UNLOAD_N = 1.0
 """Wrist force under which the finger ends no longer press on the support (N)."""
@@ -305,13 +305,17 @@ async def close_riding(sk, body: Body, width: float = 0.0) -> str:  # type: igno
     g = body.desc.gripper
     lo = g.command_range[0]
     q = g.open_angle_for(body.gap())
-    for _ in range(40):
+    # the palm's height is kept by the FK from where the close began, not step by step: sub-
+    # millimetre shifts fell short under load and the ends sank 1.8 mm in 20 steps onto the table
+    z0, reach0, z_aim = float(body.ee()[2, 3]), finger_reach(body, q), float(body.ee()[2, 3])
+    for _ in range(60):
         now = body.gap()
         aim = now - (CLOSE_STEP if width > 0.0 and now > width + FINE_FROM else FINE_STEP)
         q_next = max(g.open_angle_for(aim), lo)
         if q_next >= q - 1e-4 and aim > g.opening(lo):
             q_next = q - 0.02
-        rise = finger_reach(body, q_next) - finger_reach(body, q)
+        z_aim = max(z_aim, z0 + finger_reach(body, q_next) - reach0)
+        rise = z_aim - float(body.ee()[2, 3])
         if rise > 2e-4:
             await body.shift([0.0, 0.0, rise], speed=0.03)
         await body.wait(body.robot.gripper.command(q_next, 0.12), 1.5)
