@@ -448,6 +448,13 @@ def _place_xy(d: dict, place: str) -> tuple[float, float] | None:
     return None
 
 
+def _approach_xy(d: dict, place: str) -> tuple[float, float] | None:
+    for f in d.get("furniture", []):
+        if f["name"] == place and f.get("approach"):
+            return float(f["approach"][0]), float(f["approach"][1])
+    return None
+
+
 def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by_task: list[str]) -> list[dict]:
     """The checks of a command from the truth after each task (``snapshots[i]``) and at the end."""
     d = truth.d
@@ -545,9 +552,14 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
             pos = truth.person(who) if who else None
             if pos is None and who is None:
                 pos = min((truth.person(n) for n in truth.b.world.people), key=lambda p: math.hypot(p[0] - truth.robot()[0], p[1] - truth.robot()[1]))
+            # a place: within 2 m of where one stands to use it (its approach pose, where the robot
+            # stops; the person walks 1-1.2 m behind: 2.2 m from the coat rack itself, eval seed 437)
+            spot = _approach_xy(d, to) or _place_xy(d, to)
             where_ok = pos is not None and (_room_of(d, *pos) == to if to in d["floorplan"]["rooms"]
-                                            else (_place_xy(d, to) is not None and math.dist(pos, _place_xy(d, to)) < 2.0))
-            checks.append({"what": f"{who or 'the person'} at the {to}", "expected": to, "observed": None if pos is None else _room_of(d, *pos), "ok": bool(where_ok)})
+                                            else (spot is not None and math.dist(pos, spot) < 2.0))
+            seen = None if pos is None else (_room_of(d, *pos) if to in d["floorplan"]["rooms"] or spot is None
+                                              else f"{math.dist(pos, spot):.2f} m from its approach pose")
+            checks.append({"what": f"{who or 'the person'} at the {to}", "expected": to, "observed": seen, "ok": bool(where_ok)})
         elif kind == "follow":
             to = args.get("to")
             rx, ry = truth.robot()

@@ -22,7 +22,11 @@ states:
   person_or_objects:
     skill: check
     params: {condition: "$what == 'objects' or $category != null"}
-    transitions: {succeeded: look_over, failed: person_given}
+    transitions: {succeeded: name_category, failed: person_given}
+  name_category:                     # "the largest object on the bookshelf" names no category: look for anything
+    skill: name_of
+    params: {value: $category}
+    transitions: {succeeded: look_over, failed: look_over_all}
   person_given:                      # "tell me the pose of the person at the sink": the one find_person found
     skill: check
     params: {condition: "$person != null"}
@@ -42,7 +46,11 @@ states:
     transitions: {succeeded: succeeded, failed: report}
   look_over:                         # the head looks over the placement (several views) into memory first:
     skill: find_object               # describe_objects reads what memory holds there ("could not see enough")
-    params: {what: $category, location: $where, navigate: false, max_views: 5}
+    params: {what: $name, location: $where, navigate: false, max_views: 5}
+    transitions: {else: objects}
+  look_over_all:                     # no category: every view is looked through (nothing is "found"), all into memory
+    skill: find_object               # (find_object's `what` is a string: null stopped the task, eval seed 438)
+    params: {what: objects, location: $where, navigate: false, max_views: 5}
     transitions: {else: objects}
   objects:
     skill: describe_objects

@@ -72,6 +72,8 @@ class CountPeopleAround(FindPerson):
         self._rect = room_rect(self.ctx.world_path, self.params.room)
         self._targets: list[tuple[float, float]] | None = None  # second looks still to take (None: not planned yet)
         self._aimed: Any = None  # the motion of the look under way
+        self._aimed_at: tuple[float, float] | None = None
+        self._verdict: dict[tuple[float, float], Person] = {}  # a person looked at again -> that look's reading
 
     def _groups(self) -> list[list[Person]]:
         groups = distinct(self._seen, self.params.same_within)
@@ -117,9 +119,16 @@ class CountPeopleAround(FindPerson):
             if self.ctx.clock.now() - self._t < self.params.settle:
                 return False
             self._aimed = None
-            self._seen += [_memory(self).observe(p) for p in look(self.ctx.robot, self._detector)]
+            # the sighting of the person aimed at decides for them; the look's other sightings are
+            # left out (seen from here at a shifted place, one could pass for a second person)
+            tx, ty = self._aimed_at  # type: ignore[misc]
+            near = [p for p in look(self.ctx.robot, self._detector) if math.hypot(p.position[0] - tx, p.position[1] - ty) <= 1.0]
+            if near:
+                best = min(near, key=lambda p: math.hypot(p.position[0] - tx, p.position[1] - ty))
+                self._verdict[(tx, ty)] = _memory(self).observe(best)
         if self._targets:
-            self._aimed = self._aim(*self._targets.pop(0))
+            self._aimed_at = self._targets.pop(0)
+            self._aimed = self._aim(*self._aimed_at)
             self._t = self.ctx.clock.now()
             return False
         return True
@@ -137,9 +146,14 @@ class CountPeopleAround(FindPerson):
         memory = _memory(self)
         groups = self._groups()
         # a person counts when one sighting of them matches (a gesture read wrongly from one side
-        # is not a second person, nor a reason to miss them)
-        found = [next(p for p in g if self.params.matches(p, memory)) for g in groups
-                 if any(self.params.matches(p, memory) for p in g)]
+        # is not a second person, nor a reason to miss them); one looked at again, by that look
+        found = []
+        for g in groups:
+            again = self._verdict.get((float(g[-1].position[0]), float(g[-1].position[1])))
+            ok = [again] if again is not None and self.params.matches(again, memory) else \
+                [p for p in g if again is None and self.params.matches(p, memory)]
+            if ok:
+                found.append(ok[0])
         self.write("perception.people", found)
         self.write("perception.count", len(found))
         self.outcome_msg = f"{len(found)} of {len(groups)} people seen match"

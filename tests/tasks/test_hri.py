@@ -151,9 +151,10 @@ def test_count_people_around_takes_a_second_look_at_who_did_not_match(monkeypatc
 
     far = [Person(position=[3.0, 0.2, 1.0], gesture="none")]  # every heading: the gesture not read
     monkeypatch.setattr(ps, "look", lambda robot, det: list(far) if not aimed else [])
-    monkeypatch.setattr(count, "look", lambda robot, det: [Person(position=[3.05, 0.2, 1.0], gesture="waving")])
+    monkeypatch.setattr(count, "look", lambda robot, det: [Person(position=[3.05, 0.2, 1.0], gesture="waving"),
+                                                           Person(position=[4.2, 1.5, 1.0], gesture="waving")])  # not aimed at
     node = SkillNode(CountPeopleAround, {"gesture": "waving", "views": 2})
     statuses = tick(node, 400, backend=B())
     assert statuses[-1] == "succeeded"
     assert len(aimed) == 1 and aimed[0][:2] == [3.0, 0.2]
-    assert node.rt.blackboard.get("perception.count") == 1  # the second look's reading counts him
+    assert node.rt.blackboard.get("perception.count") == 1  # the second look's reading of him counts, only his

@@ -211,3 +211,20 @@ def test_an_incomplete_command_gets_its_place_from_the_operator() -> None:
     jamie = st.people["Jamie"]
     assert jamie["room"] == f["room"]
     assert ((jamie["pose"][0] - f["approach"][0]) ** 2 + (jamie["pose"][1] - f["approach"][1]) ** 2) ** 0.5 < 2.2
+
+
+def test_a_person_guided_to_a_place_counts_by_its_approach_pose() -> None:
+    """Eval seed 437: the robot stopped on the coat rack's approach pose, Jamie 1 m behind it:
+    2.2 m from the coat rack itself, judged 'not at the coat rack'."""
+    from types import SimpleNamespace
+
+    import yaml
+
+    from engine.tasks import Task
+    from sim.referee import judge
+
+    d = yaml.safe_load(WORLD.read_text())
+    for where, ok in (((3.95, 2.3), True), ((4.6, 3.9), False)):  # 1.1 m behind the approach pose (3.91, 1.2); across the hallway
+        truth = SimpleNamespace(d=d, person=lambda n, w=where: w, robot=lambda: (3.91, 1.2))
+        (check,) = judge(truth, [Task(kind="guide", args={"person": "Jamie", "to": "coat rack"})], {}, ["succeeded"])
+        assert check["ok"] is ok, check

@@ -117,3 +117,10 @@ def test_follow_steps_into_the_place_the_person_walked_to() -> None:
     assert run.outcome == "succeeded"
     assert run.entered("follow_to/t1/follow/step_in")
     assert "say: I followed you, Morgan." in run.logs()
+
+
+def test_describe_objects_without_a_category_looks_the_placement_over_for_anything() -> None:
+    """Eval seed 438: find_object's `what` got null ('bad parameters') and the episode stopped."""
+    run = run_mission(DATA / "describe_any.yaml", stubs={"find_object": "not_found@2", "describe_objects": "succeeded@1"})
+    assert run.outcome == "succeeded"
+    assert run.entered("describe_any/t1/describe/look_over_all") and not run.entered("describe_any/t1/describe/look_over")
