@@ -23,6 +23,8 @@ def test_tiny_dataset_build_writes_yolo_labels(tmp_path, capsys) -> None:
     # the geometry the default detector's size check compares depth measurements with
     assert set(meta["sizes"]) == set(names) and meta["sizes"]["knife"] == [0.2, 0.02, 0.006]
     assert ["spoon", "fork", "knife"] in meta["siblings"]
+    # their handles and heads (length, width): the size check reads a half-hidden utensil slice by slice
+    assert meta["profiles"]["spoon"] == [[0.119, 0.021], [0.051, 0.035]] and set(meta["profiles"]) == {"spoon", "fork", "knife"}
     images = sorted((out / "images" / "train").glob("*.jpg")) + sorted((out / "images" / "val").glob("*.jpg"))
     assert len(images) == 10 and len(list((out / "images" / "val").glob("*.jpg"))) == 1
     boxes = 0

@@ -169,3 +169,15 @@ def test_a_box_standing_against_the_wall_behind_a_counter_is_measured_over_the_c
     assert m is not None
     assert m.height == pytest.approx(0.20, abs=0.01)
     assert m.length < 0.17  # the box's own faces, not the wall beside it
+
+
+def test_a_plate_seen_in_part_is_still_a_plate_and_not_the_bowl_beside_it() -> None:
+    """A plate half behind a bowl (measured on seed 149's kitchen table: 2.3 cm tall, 21.6 x 11.2 cm
+    of footprint): a squat thing seen in part looks narrower than it is, a long thin one does not."""
+    from skills.perception.detectors.sizecheck import Measurement
+
+    m = Measurement(height=0.023, length=0.216, width=0.112, box=(0, 0, 70, 35), points=900)
+    plate, bowl = likelihood(m, (0.24, 0.24, 0.02)), likelihood(m, (0.16, 0.16, 0.06))
+    assert plate > 5 * bowl
+    knife_piece = Measurement(height=0.006, length=0.08, width=0.008, box=(0, 0, 30, 10), points=200)
+    assert likelihood(knife_piece, (0.2, 0.02, 0.006)) < 0.1  # a utensil's stretch keeps its width

@@ -233,9 +233,13 @@ def likelihood(m: Measurement, size: tuple[float, float, float], parts: list[tup
         like *= _side(m.length - 1.1 * diagonal, 0.005 + 0.05 * diagonal, math.inf)
     if height <= LOW and m.height <= LOW:
         like *= _side(m.length - LENGTH_BIAS * length, 0.002 + 0.005 * length, 0.01 + 0.3 * length)
-        # a long thin thing seen whole (its full length) is as wide as it is; seen in part, it may be narrower
-        whole = length >= 3 * width and m.length >= 0.9 * LENGTH_BIAS * length
-        like *= _side(m.width - WIDTH_BIAS * width, 0.001 + 0.02 * width, (0.001 + 0.03 * width) if whole else (0.004 + 0.1 * width))
+        # a long thin thing seen whole (its full length) is as wide as it is; seen in part, it may be
+        # narrower (the rim hides a corner); a squat thing seen in part (a plate half behind a bowl,
+        # its near rim below the 4 mm cut) can look far narrower than it is
+        thin = length >= 3 * width
+        whole = thin and m.length >= 0.9 * LENGTH_BIAS * length
+        below = 0.001 + 0.03 * width if whole else (0.004 + 0.1 * width if thin else 0.004 + 0.3 * width)
+        like *= _side(m.width - WIDTH_BIAS * width, 0.001 + 0.02 * width, below)
         if parts and m.profile:
             like *= profile_likelihood(m.profile, parts)
     return max(like, 1e-9)
