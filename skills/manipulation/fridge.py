@@ -105,8 +105,8 @@ def about_hinge(hinge: np.ndarray, pose: Pose2D, angle: float) -> Pose2D:
 
 def leaf_angle(image, frame: FridgeFrame) -> float | None:  # type: ignore[no-untyped-def]
     """How far open the door is (rad), from the points about the hinge at 0.3-0.6 m radius and
-    door height that lie off the closed front: the median of their bearing from the closed
-    direction. None if the leaf is not in view."""
+    door height that lie off the closed front: the median bearing from the closed direction of
+    those about the densest bearing (the leaf's plane). None if the leaf is not in view."""
     P = cloud(image, np.array([*frame.hinge, 0.9]), 0.9)
     P = P[(P[:, 2] > 0.4) & (P[:, 2] < 1.4)]
     v = P[:, :2] - frame.hinge
@@ -118,4 +118,14 @@ def leaf_angle(image, frame: FridgeFrame) -> float | None:  # type: ignore[no-un
     sel = (r > 0.3) & (r < 0.56) & (bearing > math.radians(4)) & (bearing < math.radians(130))
     if int(sel.sum()) < 30:
         return None
-    return float(np.median(bearing[sel]))
+    # the leaf is a plane through the axis: its points share one bearing, while a wall or a
+    # cabinet side near the hinge spreads over many (the kitchen's wall 0.18 m beyond the hinge,
+    # in view beside a leaf at 75 deg, pulled a plain median to 103): the densest bearing's points
+    b = bearing[sel]
+    hist, edges = np.histogram(b, np.arange(math.radians(4), math.radians(131), math.radians(2)))
+    smooth = np.convolve(hist, np.ones(3), mode="same")
+    peak = float(edges[int(np.argmax(smooth))] + math.radians(1))
+    near = b[np.abs(b - peak) < math.radians(7)]
+    if len(near) < 20:
+        return None
+    return float(np.median(near))

@@ -665,7 +665,9 @@ async def sweep_open(sk, body: Body, frame, hinge: np.ndarray, ang: float, targe
         if best is not None:
             break
     if best is None:
-        return sk.fail("not_reachable", f"no free pose to sweep the door from (open {math.degrees(ang):.0f} deg)")
+        # no room inside the arc (the kitchen: the leaf 40 deg open, the cabinet front behind
+        # it): reach round the free edge from beyond it instead and push the inner face
+        return await hook_sweep(sk, body, frame, hinge, ang, target, obstacles)
     start, psi = best
     # round the free edge: out beyond it on the leaf's outer side, across, then to the start
     edge = hinge + (float(frame.width) + float(body.desc.footprint_radius) + 0.25) * u
@@ -691,6 +693,95 @@ async def sweep_open(sk, body: Body, frame, hinge: np.ndarray, ang: float, targe
     sk.ctx.log(f"{sk.name}: the sweep about the hinge ended ({r})")
     await arm_back(body, 0.06)
     await leave(sk, body, 0.25)
+    return None
+
+
+def _rot(v: np.ndarray, a: float) -> np.ndarray:
+    c, s_ = math.cos(a), math.sin(a)
+    return np.array([c * v[0] - s_ * v[1], s_ * v[0] + c * v[1]])
+
+
+def hook_pose(frame, hinge: np.ndarray, ang: float, target: float, off: float, radius: float,  # type: ignore[no-untyped-def]
+              obstacles: np.ndarray | None, reachable) -> tuple[float, Pose2D] | None:
+    """Where :func:`hook_sweep` starts, for a leaf open by ``ang``: (how far out ahead of the
+    base the hand is held, the base's stand-off pose 0.22 m further out along the leaf facing
+    the hinge), the least reach whose stand-off, touch pose and turn about the hinge to
+    ``target`` keep the footprint (``radius``) clear of ``obstacles`` and that ``reachable``
+    says the arm reaches level at 1 m; None if none."""
+    from skills.manipulation.approach import footprint_clear
+    from skills.manipulation.fridge import about_hinge
+
+    sign = frame.opening_sign()
+    u = _rot(frame.along, sign * ang)
+    n_in = _rot(-frame.normal, sign * ang)
+    f = -u  # facing the hinge along the leaf
+    left = np.array([-f[1], f[0]])
+    psi = math.atan2(f[1], f[0])
+    p = hinge + max(0.3, float(frame.width) - 0.1) * u + 0.06 * n_in  # the tip, inside the inner face
+    for x_t in (0.45, 0.5, 0.55, 0.6, 0.65):
+        base = p - x_t * f - off * left
+        stand = base - 0.22 * f
+        tp = Pose2D(float(base[0]), float(base[1]), psi)
+        route = [stand, base] + [np.array([q.x, q.y]) for q in
+                                 (about_hinge(hinge, tp, sign * (target - ang) * j / 8) for j in range(1, 9))]
+        if all(footprint_clear(c, obstacles, radius) for c in route) and reachable(x_t):
+            return x_t, Pose2D(float(stand[0]), float(stand[1]), psi)
+    return None
+
+
+async def hook_sweep(sk, body: Body, frame, hinge: np.ndarray, ang: float, target: float,  # type: ignore[no-untyped-def]
+                     obstacles: np.ndarray | None) -> str | None:
+    """The sweep when no base pose inside the door's arc is free (a wall beside the hinge keeps
+    the held turn to ~40 deg, and the cabinet's front then leaves no room behind the leaf): the
+    base stands beyond the free edge facing the hinge along the leaf, the arm held out level so
+    the closed hand slides in 6 cm inside the inner face near the edge; the base steps sideways
+    until the wrist feels the face, then the whole robot turns about the hinge to ``target``
+    (the hand keeps its distance and angle from the hinge, pushing the leaf open). None when it
+    pushed, else the outcome."""
+    from skills.manipulation.approach import FOOTPRINT_MARGIN, footprint_clear
+    from skills.manipulation.fridge import about_hinge
+
+    sign = frame.opening_sign()
+    off = float(getattr(body.kin, "arm_plane_offset", 0.0))
+    radius = float(body.desc.footprint_radius) + FOOTPRINT_MARGIN + 0.02
+    z_t = 1.0
+    chosen = hook_pose(frame, hinge, ang, target, off, radius, obstacles,
+                       lambda x: body.solve(body.palm_for_tip(R_HORIZONTAL, [x, off, z_t])) is not None)
+    if chosen is None:
+        return sk.fail("not_reachable", f"no free pose to sweep the door from (open {math.degrees(ang):.0f} deg)")
+    x_t, stand = chosen
+    u = _rot(frame.along, sign * ang)
+    n_in = _rot(-frame.normal, sign * ang)
+    f = -u
+    left = np.array([-f[1], f[0]])
+    sk.ctx.log(f"{sk.name}: no room inside the door's arc; reaching round its free edge ({x_t:.2f} m out)")
+    edge = hinge + (float(frame.width) + 0.15) * u
+    b = body.base_pose()
+    out = edge - (radius + 0.12) * n_in  # clear of the leaf's outer side, then beyond its edge
+    for w in (Pose2D(float(out[0]), float(out[1]), b.yaw), stand):
+        if not footprint_clear(np.array([w.x, w.y]), obstacles, radius):
+            continue
+        if await body.base_to(w, timeout=30.0) != "done":
+            return sk.fail("not_reachable", "the base could not get beyond the open door's free edge")
+    await body.close_hand()
+    if await body.to_pose(body.palm_for_tip(R_HORIZONTAL, [x_t, off, z_t])) not in ("done", "stalled"):
+        await stow(sk, body)
+        return sk.fail("not_reachable", f"the hand cannot reach out {x_t:.2f} m at 1 m")
+    await sk.sleep(0.3)
+    await creep(body, (1.0, 0.0), 0.05, 0.22, timeout=10.0)  # the hand slides in along the inner face
+    body.zero_ft()
+    side = -n_in  # toward the face, in the base's frame
+    r, _ = await creep(body, (float(side @ f), float(side @ left)), 0.03, 0.12, guard=lambda: force_n(body) > 1.5)
+    sk.ctx.log(f"{sk.name}: {'the hand is on the inner face' if r == 'guard' else 'no inner face felt; sweeping from here'}")
+    b_touch = body.base_pose()
+    n = max(2, int(math.degrees(target - ang) / 2))
+    poses = [about_hinge(hinge, b_touch, sign * (target - ang) * k / n) for k in range(n + 1)]
+    body.zero_ft()
+    r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
+    sk.ctx.log(f"{sk.name}: the sweep about the hinge ended ({r})")
+    # out the way it came: back along the leaf, clear of its edge, then fold
+    await creep(body, (-1.0, 0.0), 0.1, 0.25, timeout=6.0)
+    await stow(sk, body)
     return None
 
 
