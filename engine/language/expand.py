@@ -193,10 +193,19 @@ def _tell_prs_info_at_loc_to_prs_at_loc(c: Context, a: dict) -> None:
     c.add("say", info=answer, to=THEM)
 
 
+SUPERLATIVE = {"largest": "biggest"}
+"""The generator's words the describe skill knows by another ("the largest object": biggest; a
+describe task with 'largest' was refused by describe_objects, eval seed 438)."""
+
+
+def superlative(word: str | None) -> str | None:
+    return SUPERLATIVE.get(word, word) if word is not None else None
+
+
 @expands("tellObjPropOnPlcmt", "tellCatPropOnPlcmt")
 def _tell_obj_prop_on_plcmt(c: Context, a: dict) -> None:
     c.go(a["on"])
-    c.add("describe", what="objects", category=a.get("category"), property=a["property"], where=a["on"])
+    c.add("describe", what="objects", category=a.get("category"), property=superlative(a["property"]), where=a["on"])
     c.back_and_say(ANSWER)
 
 

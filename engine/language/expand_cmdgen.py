@@ -17,6 +17,7 @@ from engine.language.expand import (
     Context,
     Expander,
     registrar,
+    superlative,
 )
 
 PEOPLE = "$people"
@@ -116,7 +117,7 @@ def _find_three_in_room(c: Context, a: dict) -> None:
 @expands("tellThreePropObjOnPlcmt")
 def _tell_three_prop(c: Context, a: dict) -> None:
     c.go(a["on"])
-    c.add("describe", what="objects", category=a.get("category"), property=a["property"], count=3, where=a["on"])
+    c.add("describe", what="objects", category=a.get("category"), property=superlative(a["property"]), count=3, where=a["on"])
     c.back_and_say(ANSWER)
 
 

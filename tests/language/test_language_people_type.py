@@ -142,3 +142,14 @@ def _rows(data):
     if isinstance(data, list):
         return [r for v in data for r in _rows(v)]
     return []
+
+
+def test_largest_is_the_describe_skills_biggest(apartment):
+    """Eval seed 438: describe_objects refused 'largest' (its words: biggest, smallest, ...)."""
+    from typing import get_args
+
+    from skills.perception.skills import Superlative
+
+    u = apartment.understand("Tell me what is the largest object on the bookshelf")
+    (describe,) = [s for s in u.steps if s["kind"] == "describe"]
+    assert describe["args"]["property"] == "biggest" and "biggest" in get_args(Superlative)
