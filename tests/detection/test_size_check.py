@@ -181,3 +181,13 @@ def test_a_plate_seen_in_part_is_still_a_plate_and_not_the_bowl_beside_it() -> N
     assert plate > 5 * bowl
     knife_piece = Measurement(height=0.006, length=0.08, width=0.008, box=(0, 0, 30, 10), points=200)
     assert likelihood(knife_piece, (0.2, 0.02, 0.006)) < 0.1  # a utensil's stretch keeps its width
+
+
+def test_a_spoon_filling_its_box_is_measured_from_the_floor_it_lies_on() -> None:
+    """The network's box inside a spoon's head and handle (seed 168's sink): the spoon, 6 mm off the
+    basin's floor, is most of what the box holds; the support is still the floor, not its top."""
+    image, on = _scene("spoon", 1.4, seed=11, seen=(0.02, 1.0))  # its head, the handle under the rim
+    x0, y0, x1, y1 = _box(on)
+    inner = (x0 + 0.1 * (x1 - x0), y0 + 0.1 * (y1 - y0), x1 - 0.1 * (x1 - x0), y1 - 0.1 * (y1 - y0))
+    m = measure(image, inner)  # with the median of the floor's 2 cm as the support: no measurement
+    assert m is not None and m.height == pytest.approx(0.006, abs=0.003)

@@ -214,10 +214,24 @@ def _support(heights: np.ndarray, middle: float) -> float | None:
     counts = np.bincount(bins)
     pair = counts + np.append(counts[1:], 0)  # a level straddling two bins
     for i in np.nonzero(pair >= len(heights) / 6)[0]:
-        level = float(np.median(heights[(bins == i) | (bins == i + 1)]))
+        level = _lowest_level(heights[(bins == i) | (bins == i + 1)])
         if middle - 0.25 <= level <= middle + 0.005:
             return level
     return None
+
+
+def _lowest_level(h: np.ndarray) -> float:
+    """The lowest dense 2 mm level of heights within 2 cm: a spoon lying in the basin fills most of a
+    box and stands 6-8 mm off the floor, in the same 2 cm as the floor, so their median is the
+    spoon's top, not what it lies on."""
+    lo = float(h.min())
+    fine = np.floor((h - lo) / 0.002).astype(np.int64)
+    counts = np.bincount(fine)
+    dense = np.nonzero(counts >= max(3, 0.15 * len(h)))[0]
+    if not len(dense):
+        return float(np.median(h))
+    j = int(dense[0])
+    return float(np.median(h[(fine >= j - 1) & (fine <= j + 1)]))
 
 
 def likelihood(m: Measurement, size: tuple[float, float, float], parts: list[tuple[float, float]] | None = None) -> float:
