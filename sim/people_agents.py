@@ -219,8 +219,26 @@ class PeopleAgents:
             r, c = prev[cur]  # type: ignore[misc]
             pts.append(c)
             cur = r
-        rect = fp.rooms[room]
-        return [*reversed(pts), ((rect.min[0] + rect.max[0]) / 2, (rect.min[1] + rect.max[1]) / 2)]
+        return [*reversed(pts), self.free_spot(room)]
+
+    def free_spot(self, room: str) -> tuple[float, float]:
+        """Where a person walking into ``room`` stops: the free point nearest its centre, 0.5 m
+        clear of the furniture and 0.4 m of the walls (the living room's centre is the coffee
+        table: a person walked into it, and a follower 1 m short of them was 'inside an obstacle'
+        on every try, eval seed 432)."""
+        import numpy as np
+
+        from sim.worlds.layout import footprint, point_polygon_distance
+
+        rect = self.b.spec.geometry.floorplan.rooms[room]
+        cx, cy = (rect.min[0] + rect.max[0]) / 2, (rect.min[1] + rect.max[1]) / 2
+        polys = [footprint(f) for f in self.b.spec.geometry.furniture if f.size[2] >= 0.05]
+        xs = np.arange(rect.min[0] + 0.4, rect.max[0] - 0.4 + 1e-9, 0.1)
+        ys = np.arange(rect.min[1] + 0.4, rect.max[1] - 0.4 + 1e-9, 0.1)
+        for x, y in sorted(((float(x), float(y)) for x in xs for y in ys), key=lambda q: math.hypot(q[0] - cx, q[1] - cy)):
+            if all(point_polygon_distance(np.array([x, y]), poly) > 0.5 for poly in polys):
+                return round(x, 2), round(y, 2)
+        return cx, cy
 
     def step(self, t: float, dt: float) -> None:
         """Move the people one tick: guided ones behind the robot, walking ones along their route."""

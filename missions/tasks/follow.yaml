@@ -39,7 +39,7 @@ states:
     transitions: {else: track}
   track:
     skill: follow_person
-    transitions: {succeeded: into_place, lost: lost, not_found: report}
+    transitions: {succeeded: into_place, lost: lost, not_found: lost}  # nobody in view as they set off: as lost (eval seed 432)
   lost:                              # recovery: say so, look around, follow again
     skill: say
     params: {text: "I lost sight of ${name}. Please wait for me."}

@@ -73,3 +73,16 @@ def test_a_person_asked_to_wait_waits_and_goes_on_when_seen_again(world) -> None
     idle.hear(0.0, "Please wait for me.")
     idle.hear(0.0, "Please go on.")
     assert idle.agents["Morgan"].mode == "idle"
+
+
+@pytest.mark.parametrize("room", ["living room", "hallway", "kitchen", "office", "bedroom"])
+def test_a_person_walking_into_a_room_stops_clear_of_the_furniture(world, room: str) -> None:  # type: ignore[no-untyped-def]
+    """The living room's centre is the coffee table (eval seed 432: the follower could not get near)."""
+    import numpy as np
+
+    from sim.worlds.layout import footprint, point_polygon_distance
+
+    x, y = _agents(world, (1.3, 3.0)).free_spot(room)
+    r = world.geometry.floorplan.rooms[room]
+    assert r.min[0] < x < r.max[0] and r.min[1] < y < r.max[1]
+    assert all(point_polygon_distance(np.array([x, y]), footprint(f)) > 0.5 for f in world.geometry.furniture if f.size[2] >= 0.05)
