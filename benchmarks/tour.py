@@ -16,6 +16,13 @@ against truth). Targets: arrival within 5 cm and 5 degrees on every leg; localis
 home's rooms and locations by ``sim.worlds.tour`` (every hinged door opened first, each leg to a
 neighbouring room, the last to the operator), on the map ``homebot map build --world W`` cached
 for it (``--oracle-map``: the map rasterised from the world file instead).
+
+Measured 2026-12-17 (``--seeds 0-4 --jsonl``, one run per robot, localiser on the apartment's 1 cm
+layer ``apartment.loc.yaml``): every leg of all ten tours within 5 cm and 5 degrees. HSR: arrival
+mean 2.05-2.14 cm, max 3.39-3.76 cm (always the sink), max yaw 0.58 deg, localisation mean
+1.77-1.82 cm, max 3.04 cm; 330-549 s of wall per tour on a loaded 2-core machine. MSR-1: arrival
+mean 1.91-2.05 cm, max 3.56-3.99 cm (the sink), max yaw 0.81 deg, localisation mean 1.73-1.77 cm,
+max 3.17 cm; 163-214 s per tour. (On the 5 cm map alone the sink missed: 5.8-5.9 cm.)
 """
 
 from __future__ import annotations
