@@ -62,10 +62,10 @@ def test_the_bookshelf_is_stacked_boards_with_vertical_sides(room) -> None:  # t
     assert len(s.levels) >= 2
     for h in s.levels:
         assert min(min(abs(h - z), abs(h - (z - 0.02))) for z in boards) < 0.015, (s.levels, boards)
-    # the lowest level seen from above: its top. Loosened from 1.5 to 2 cm on 2026-12-17: since the
-    # localiser's refinement at rest (565f7e6) the head looks from a slightly different estimate and
-    # this board reads 1.505 cm low (0.480 for 0.495); the cause of the low bias is not found (open).
-    assert min(abs(s.levels[0] - z) for z in boards) < 0.02
+    # the lowest level seen from above: its top. On the 5 cm map alone the localiser's estimate here
+    # was 1.6 / -2.3 cm and 0.35 deg off and this board read 1.505 cm low (0.480 for 0.495); with the
+    # 1 cm localisation layer (5c6a0cb) it reads 0.4915 (0.35 cm low): the bias was the estimate's
+    assert min(abs(s.levels[0] - z) for z in boards) < 0.015
 
 
 def test_find_person_looks_all_around_and_turns_where_the_head_cannot(room) -> None:  # type: ignore[no-untyped-def]
