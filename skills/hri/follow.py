@@ -71,6 +71,7 @@ class FollowPerson(Skill):
         self._goal: tuple[float, float] | None = None
         self._head = None
         self._vel = (0.0, 0.0)  # the person's walking velocity (m/s), from successive sightings
+        self._rejected = 0  # sightings the appearance check took for someone else (said when lost)
 
     # -- sensing -------------------------------------------------------------------------
     def _look(self) -> None:
@@ -87,7 +88,14 @@ class FollowPerson(Skill):
             if sig:  # not someone who looks different (a person sitting nearby when the one followed left view)
                 from skills.perception.reid import signature_distance
 
-                people = [p for p in people if not p.signature or signature_distance(sig, p.signature) <= SAME_PERSON]
+                # a sighting without an appearance (seen in part, or far off) is them only close to
+                # where they should be: the widening gate took one 6 m off in the kitchen (eval seed 432)
+                px0, py0 = self.predicted()
+                near = min(3.0, self.params.gate + 0.5 * (self.ctx.clock.now() - self._seen_at))
+                kept = [p for p in people if (p.signature and signature_distance(sig, p.signature) <= SAME_PERSON)
+                        or (not p.signature and math.hypot(p.position[0] - px0, p.position[1] - py0) <= near)]
+                self._rejected += len(people) - len(kept)
+                people = kept
                 if not people:
                     return
             px, py = self.predicted()
@@ -146,6 +154,20 @@ class FollowPerson(Skill):
             self._nav.initialise()
             self._goal = goal
         out = self._nav.update()
+        if out == "goal_occupied":
+            # 1 m short of a person by a doorway is often in the wall or its margin: the nearest
+            # reachable free point the planner names will do (eval seed 432: 13 tries in the wall)
+            from skills.navigation.skills import _nearest_free_point
+
+            near = _nearest_free_point(getattr(self._nav, "outcome_msg", "") or "")
+            self._nav.terminate(out)
+            self._nav = None
+            if near is not None and math.dist(near, goal) < 1.0:
+                self._nav = Navigate(NavigateParams(pose=[near[0], near[1], math.degrees(yaw)]), self.ctx)
+                self._nav.initialise()  # self._goal stays the goal wanted: no new plan until they move on
+            else:
+                self._goal = None
+            return dist
         if out != RUNNING:  # arrived, or the goal was not reachable now: try again at the next sighting
             self._nav.terminate(out)
             self._nav, self._goal = None, None
@@ -170,6 +192,7 @@ class FollowPerson(Skill):
         if now - self._seen_at > self.params.lost_after:
             self._stop_nav()
             self.outcome_msg = f"lost sight of the person {now - self._seen_at:.0f} s ago near ({self._track[0]:.1f}, {self._track[1]:.1f})"
+            self.ctx.log(f"follow_person: {self.outcome_msg}; {self._rejected} sighting(s) taken for someone else")
             return LOST
         dist = self._drive()
         self.write("follow.distance", round(dist, 2))
