@@ -3,11 +3,10 @@
 :func:`stage` rewrites a world's start state for a command's tasks as a referee sets up the
 arena: the object a ``find_object`` names goes on the reachable part of the placement (or of a
 room's open placement) the command says - its front strip, facing the approach pose, as a referee
-puts it where a robot could take it; a shut or deep piece named (the refrigerator, a bookshelf) is
-not a placement this arena offers, so the object goes where it is kept (an open placement of its
-category, else of the piece's room), and one named without a place leaves such a piece too; a
-command that asks to put something *on* a piece nothing can stand on reachably (the refrigerator's
-1.8 m top) is unstageable. The person a ``find_person`` names or describes stands by the place named, with
+puts it where a robot could take it; a shut or deep placement named (the refrigerator, the bookshelf)
+gets the object inside, on a shelf, as the command says it is (the robot must open the door or reach
+in, or fail and say so: the arena offers that placement); one named without a place leaves such a
+piece for an open placement of its category. The person a ``find_person`` names or describes stands by the place named, with
 the gesture and shirt asked for; everything else stays where the world's seed put it. A name or
 place the world cannot stage is reported (:class:`Unstageable`), not run.
 
@@ -99,19 +98,13 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
     def is_open(name: str) -> bool:
         return furn.get(name, {}).get("kind") in OPEN_KINDS and bool(locs.get(name, {}).get("placement"))
 
-    def open_spot(where: str | None, name: str | None = None) -> str | None:
+    def open_spot(where: str | None) -> str | None:
         if where is None:
             return None
         if where in locs:
-            if is_open(where):
-                return where
-            # a shelf or a shut piece (the refrigerator): where the object is kept, its category's open
-            # placement (the search looks there next), else an open placement of the piece's room
-            cat = objects.get(name, {}).get("category") if name else None
-            kept = sorted(n for n, loc in locs.items() if cat and loc.get("category") == cat and is_open(n))
-            if kept:
-                return rng.choice(kept)
-            where = locs[where]["room"]
+            # the placement the command names, open or not: "an orange from the refrigerator" is in the
+            # refrigerator (moving it to an open table would judge a different, easier command)
+            return where
         if where in rooms:
             spots = sorted(n for n, loc in locs.items() if loc.get("room") == where and is_open(n))
             if not spots:
@@ -137,7 +130,11 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
     def put(name: str, spot: str) -> None:
         """The object first on its piece (the seed's others then keep clear of it), on the reachable part."""
         d["placements"] = [p for p in d.get("placements", []) if p.get("object") != name]
-        d["placements"].insert(0, _reachable(name, spot, furn[spot], library.get(name, {}), rng, reached.setdefault(spot, [])))
+        if is_open(spot):
+            entry = _reachable(name, spot, furn[spot], library.get(name, {}), rng, reached.setdefault(spot, []))
+        else:  # a shelf of a shut or deep piece: where the loader puts it, as the seed would
+            entry = {"object": name, "location": spot}
+        d["placements"].insert(0, entry)
         st.objects[name] = spot
 
     people = d.get("people", [])
@@ -167,18 +164,9 @@ def stage(world_file: Path, tasks: list[Any], seed: int) -> Stage:
             if where is None and args.get("candidates"):  # the likely places: an open one first (the search looks there)
                 cands = [str(c) for c in args["candidates"]]
                 where = rng.choice([c for c in cands if is_open(c)] or cands)
-            spot = open_spot(where, name) if where is not None else home_spot(name)
+            spot = open_spot(where) if where is not None else home_spot(name)
             if spot is not None and name not in st.objects:
                 put(name, spot)
-        if kind == "place" and isinstance(args.get("on"), str) and not _ref(args["on"]):
-            on = args["on"]
-            if on in furn and not is_open(on) and furn[on].get("kind") not in ("sink", "trash_bin", "bookshelf"):
-                raise Unstageable(f"nothing can be put on the {on} within reach (a {furn[on].get('kind')} "
-                                  f"{furn[on].get('size', [0, 0, 0])[2]:.1f} m tall); this arena offers no placement there")
-        if kind in ("describe", "count") and isinstance(args.get("where"), str) and furn.get(args["where"], {}).get("kind") == "refrigerator":
-            # what is on its shelves is behind a door no task here opens: nothing to see, count or describe
-            raise Unstageable(f"the {args['where']}'s shelves are behind its door, which no task opens: "
-                              "not a placement this arena offers to look at")
         if kind == "describe" and args.get("category") and isinstance(args.get("where"), str) and not _ref(args["where"]):
             # "the three biggest dishes on the hallway cabinet": that many of the category are put there
             c = cats.get(args["category"])

@@ -27,8 +27,6 @@ def test_the_named_object_goes_where_the_command_says() -> None:
 
 @pytest.mark.parametrize(("sentence", "name", "spots"), [
     ("Navigate to the kitchen counter then look for an apple and grasp it and bring it to me", "apple", {"kitchen counter"}),
-    ("Give me an orange from the refrigerator", "orange", {"coffee table"}),  # shut: where fruits are kept (searched next)
-    ("take a spoon from the bookshelf and bring it to me", "spoon", {"coffee table", "side table"}),  # cutlery is kept in the sink: the room's
     ("Bring me a cola", "cola", {"side table"}),               # in the refrigerator by the seed: the open drinks placement
     ("Bring me the decorations", None, {"bedside table"}),     # the candidates' open one (the bookshelf is deep)
 ])
@@ -55,12 +53,26 @@ def test_the_named_object_is_put_on_the_reachable_part_of_an_open_placement(sent
         assert half - 0.25 <= along <= half, f"{obj} {half - along:.2f} m in from the {spot}'s front edge"
 
 
+@pytest.mark.parametrize(("sentence", "name", "spot"), [
+    ("Give me an orange from the refrigerator", "orange", "refrigerator"),
+    ("take a spoon from the bookshelf and bring it to me", "spoon", "bookshelf"),
+])
+def test_an_object_named_in_a_shut_or_deep_placement_is_put_there(sentence: str, name: str, spot: str) -> None:
+    """The command says where it is, and the arena offers that placement (``placement: true``): the
+    referee puts it inside, on a shelf, not on an easier open table (the robot opens the door and
+    reaches in, or fails and says so)."""
+    st = stage(WORLD, tasks_of(sentence), seed=0)
+    assert st.objects == {name: spot}
+    assert [p["location"] for p in st.data["placements"] if p["object"] == name] == [spot]
+
+
 @pytest.mark.parametrize("sentence", ["Please grasp the cola from the bed, place it on the refrigerator",
-                                      "Tell me what is the biggest dish on the refrigerator",   # eval seed 434: nothing seen
+                                      "Tell me what is the biggest dish on the refrigerator",
                                       "tell me how many snacks there are on the refrigerator"])
-def test_the_refrigerators_top_and_shelves_are_not_offered(sentence: str) -> None:
-    with pytest.raises(Unstageable, match="refrigerator"):
-        stage(WORLD, tasks_of(sentence), seed=0)
+def test_commands_about_the_refrigerator_are_staged_and_run(sentence: str) -> None:
+    """The refrigerator is a placement of this arena: such commands are run (and judged), not set aside
+    as unstageable, however hard they are for the robot."""
+    stage(WORLD, tasks_of(sentence), seed=0)
 
 
 def test_the_named_person_stands_by_the_named_place() -> None:
