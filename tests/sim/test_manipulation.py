@@ -40,6 +40,10 @@ def test_closing_on_a_can_and_lifting_10cm_lifts_the_can(make_backend, robot: st
     b = make_backend(robot)
     h, goal = _grasp_can(b)
     assert h.succeeded, h.error
+    # read after 0.1 s: since the HSR hand's hold lock (29ad90f) the can's contact flickers off for
+    # the one step after the squeeze succeeds (the hold re-engages the next step; a known sim
+    # artefact, noted for issue 10), and grasp_detected reads that step's contacts
+    settle(b, 0.1)
     assert b.robot.gripper.grasp_detected
     z0 = b.oracle.object_pose("cola")[2, 3]
     up = goal.copy()
