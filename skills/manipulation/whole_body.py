@@ -624,6 +624,21 @@ def free_arc(body: Body, hinge: np.ndarray, b0: Pose2D, sign: float, arc: float,
     return arc
 
 
+async def turn_about_hinge(sk, body: Body, hinge: np.ndarray, sign: float, arc: float) -> str:  # type: ignore[no-untyped-def]
+    """Turn the whole robot ``arc`` (rad) in the direction ``sign`` about ``hinge`` from where it stands, in 2-degree
+    steps, so the hand on the leaf keeps its distance and angle from the hinge (4.4.3); a wrist load
+    over 40 N stops it (the leaf is against something)."""
+    from skills.manipulation.fridge import about_hinge
+
+    b_touch = body.base_pose()
+    n = max(2, int(math.degrees(arc) / 2))
+    poses = [about_hinge(hinge, b_touch, sign * arc * k / n) for k in range(n + 1)]
+    body.zero_ft()
+    r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
+    sk.ctx.log(f"{sk.name}: the sweep about the hinge ended ({r})")
+    return r
+
+
 async def sweep_open(sk, body: Body, frame, hinge: np.ndarray, ang: float, target: float) -> str | None:  # type: ignore[no-untyped-def]
     """The paper's sweep (4.4.3): with the door let go of at ``ang``, get round its free edge to
     its inner side, put the closed hand on the inner face near the free edge (felt by the wrist),
@@ -685,12 +700,7 @@ async def sweep_open(sk, body: Body, frame, hinge: np.ndarray, ang: float, targe
     body.zero_ft()
     r, _ = await creep(body, (1.0, 0.0), 0.03, 0.3, guard=lambda: force_n(body) > 1.5)
     sk.ctx.log(f"{sk.name}: {'the hand is on the inner face' if r == 'guard' else 'no inner face felt; sweeping from here'}")
-    b_touch = body.base_pose()
-    n = max(2, int(math.degrees(target - ang) / 2))
-    poses = [about_hinge(hinge, b_touch, sign * (target - ang) * k / n) for k in range(n + 1)]
-    body.zero_ft()
-    r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
-    sk.ctx.log(f"{sk.name}: the sweep about the hinge ended ({r})")
+    await turn_about_hinge(sk, body, hinge, sign, target - ang)
     await arm_back(body, 0.06)
     await leave(sk, body, 0.25)
     return None
@@ -739,7 +749,6 @@ async def hook_sweep(sk, body: Body, frame, hinge: np.ndarray, ang: float, targe
     (the hand keeps its distance and angle from the hinge, pushing the leaf open). None when it
     pushed, else the outcome."""
     from skills.manipulation.approach import FOOTPRINT_MARGIN, footprint_clear
-    from skills.manipulation.fridge import about_hinge
 
     sign = frame.opening_sign()
     off = float(getattr(body.kin, "arm_plane_offset", 0.0))
@@ -773,12 +782,7 @@ async def hook_sweep(sk, body: Body, frame, hinge: np.ndarray, ang: float, targe
     side = -n_in  # toward the face, in the base's frame
     r, _ = await creep(body, (float(side @ f), float(side @ left)), 0.03, 0.12, guard=lambda: force_n(body) > 1.5)
     sk.ctx.log(f"{sk.name}: {'the hand is on the inner face' if r == 'guard' else 'no inner face felt; sweeping from here'}")
-    b_touch = body.base_pose()
-    n = max(2, int(math.degrees(target - ang) / 2))
-    poses = [about_hinge(hinge, b_touch, sign * (target - ang) * k / n) for k in range(n + 1)]
-    body.zero_ft()
-    r = await track_odom(body, poses, 0.25, guard=lambda: force_n(body) > 40.0)
-    sk.ctx.log(f"{sk.name}: the sweep about the hinge ended ({r})")
+    await turn_about_hinge(sk, body, hinge, sign, target - ang)
     # out the way it came: back along the leaf, clear of its edge, then fold
     await creep(body, (-1.0, 0.0), 0.1, 0.25, timeout=6.0)
     await stow(sk, body)
