@@ -309,7 +309,7 @@ def hand_episode(kind: str, robot: str, seed: int) -> dict:
             # in the gripper: near the finger tips, or (a small fruit sinks into a palm-up hand,
             # deeper than the tips) squeezed between both fingers (the contacts' truth) by the palm
             palm = b.robot.frame_pose(b.robot.description.ee_link)[:3, 3]
-            cradled = bool(b.robot.gripper.grasp_detected) and float(np.linalg.norm(b.oracle.object_pose(sc.object)[:3, 3] - palm)) < 0.12
+            cradled = b.oracle.in_hand(sc.object) and float(np.linalg.norm(b.oracle.object_pose(sc.object)[:3, 3] - palm)) < 0.12
             held = _held(b, sc.object) or cradled
             z = float(b.oracle.object_pose(sc.object)[2, 3])
             ok = out == "succeeded" and held and z > 0.3

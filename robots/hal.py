@@ -467,7 +467,10 @@ class Gripper(Protocol):
 
     @property
     def grasp_detected(self) -> bool:
-        """True while the fingers are held apart by an object they squeeze."""
+        """What the hand measures, as a real one would: after a close (``apply_force`` or a closing
+        ``command``) has finished, the finger gap stayed open short of where the fingers were sent
+        (they stalled on something). Never contact points or an object's pose: whether an object
+        really is in the hand is ground truth (the simulator's ``backend.oracle.held_object()``)."""
         ...
 
     def is_moving(self) -> bool: ...

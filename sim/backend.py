@@ -65,6 +65,20 @@ class Oracle:
         d = self._b.world.fridge_doors[name]
         return self._b.pc.getJointState(d.body, d.joint)[0]
 
+    def held_object(self) -> str | None:
+        """The object the robot's hand truly holds (its hold, or both fingers squeezing it with its
+        centre between the pads), by name; None for an empty hand. For judges, staging and the
+        simulated people: the HAL's ``gripper.grasp_detected`` is only what the hand measures."""
+        gripper = getattr(self._b.robot, "gripper", None)
+        bid = gripper.held_body() if gripper is not None else None
+        if bid is None:
+            return None
+        return next((n for n, b in self._b.world.objects.items() if b == bid), None)
+
+    def in_hand(self, name: str) -> bool:
+        """Whether ``name`` is the object the robot's hand truly holds (:meth:`held_object`)."""
+        return self.held_object() == name
+
     def segmentation(self, camera: str | None = None) -> RGBDImage:
         """A capture with per-pixel body ids; ``names`` maps ids to object/furniture names."""
         robot = self._b.robot

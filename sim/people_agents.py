@@ -274,7 +274,7 @@ class PeopleAgents:
 
     def _try_take(self, name: str, a: PersonAgent) -> None:
         gripper = getattr(self.b.robot, "gripper", None)
-        if gripper is None or gripper.grasp_detected:
+        if gripper is None or self.b.oracle.held_object() is not None:
             return  # the hand still holds it: the person waits for it to open
         x, y, _ = self.position(name)
         best, dist = None, 1.5

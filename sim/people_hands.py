@@ -210,7 +210,7 @@ class PersonHand:
             if self.held.cid >= 0:  # a person's pull builds up over a second
                 self.b.pc.changeConstraint(self.held.cid, maxForce=PULL_N * min(1.0, max(0.05, (t - self.held.t0) / PULL_RISE_S)))
             p = np.array(self.b.pc.getBasePositionAndOrientation(self.held.body)[0])
-            if float(np.linalg.norm(p - self._tips())) > 0.06 and not self.b.robot.gripper.grasp_detected:
+            if float(np.linalg.norm(p - self._tips())) > 0.06 and not self.b.oracle.in_hand(self.obj):
                 # the robot's hand let go: carry it to the person's hand point
                 self._grip(self.held.body, p, self.hand_point(), t, 1.0)
                 self.phase = "carrying"
@@ -255,7 +255,7 @@ class PersonHand:
 def stage_in_hand(backend: Any, name: str, effort: float | None = None) -> bool:
     """Staging (not a skill): put ``name`` into the robot's hand as a pick would leave it, the arm
     at neutral, the object between the finger pads and the hand closed on it with the robot's
-    grasp effort. True when the gripper holds it (its finger gap and hold say so)."""
+    grasp effort. True when the gripper holds it (by the oracle's truth)."""
     r = backend.robot
     h = r.arm.move_to_neutral()
     for _ in range(200):
@@ -274,7 +274,7 @@ def stage_in_hand(backend: Any, name: str, effort: float | None = None) -> bool:
     # the robots' grasp efforts (HSR 10 N, its most; MSR-1 30 N)
     h = g.apply_force(min(float(r.description.gripper.max_effort), 30.0) if effort is None else effort)
     for _ in range(40):
-        if not g.grasp_detected:
+        if not backend.oracle.in_hand(name):
             backend.pc.resetBasePositionAndOrientation(bid, at.tolist(), (0.0, 0.0, 0.0, 1.0))
             backend.pc.resetBaseVelocity(bid, (0, 0, 0), (0, 0, 0))
         backend.step(0.05)
@@ -282,4 +282,4 @@ def stage_in_hand(backend: Any, name: str, effort: float | None = None) -> bool:
         backend.step(0.05)
     tips = sum(r.frame_pose(n)[:3, 3] for n in r.description.gripper.tip_links) / 2
     p = np.array(backend.pc.getBasePositionAndOrientation(bid)[0])
-    return bool(g.grasp_detected and float(np.linalg.norm(p - tips)) < 0.08)
+    return bool(backend.oracle.in_hand(name) and float(np.linalg.norm(p - tips)) < 0.08)

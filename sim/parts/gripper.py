@@ -5,7 +5,12 @@ links up to the palm) and the object's centre lies between the pads; it is relea
 either finger loses contact or the hand opens. Friction alone slips for heavier objects at
 PyBullet's soft contacts; the hold is what a real hand's compliance gives. It engages only when
 the squeeze can carry the object's weight (2 x effort x pad-object friction >= m g): an object
-heavier than the hand can hold slips."""
+heavier than the hand can hold slips.
+
+``grasp_detected`` (the HAL's) is what the hand measures: the fingers, told to close, stopped short
+of where they were sent (the finger gap held open by something). Whether an object really is in
+the hand (contacts, its centre between the pads) is truth: :meth:`held_body`, read by the oracle
+(``backend.oracle.held_object()``) for judges, staging and simulated people."""
 
 from __future__ import annotations
 
@@ -23,6 +28,17 @@ LOCK_SQUEEZE = 0.02
 
 LOSS_GRACE = 0.1
 """How long (s) the HSR's fingers stay put after a held object's touch is lost, before they close on."""
+
+
+HOLD_GRACE = 0.04
+"""How long (s) the hold outlasts a held object's lost touch (one 20 Hz control step): since the
+HSR's hold lock a held can's contact flickered off for the one step after the squeeze succeeded,
+and the hold let go and re-engaged the next step."""
+
+
+HELD_GAP = 0.005
+"""How far short (m) of the commanded closed gap the fingers must stop, and how far apart at least,
+for the hand to report a grasp (``grasp_detected``)."""
 
 
 class SimGripper:
@@ -47,6 +63,8 @@ class SimGripper:
         self.lock: float | None = None
         self.lost_since: float | None = None
         """While a hold lasts, the finger angle the fingers are driven no further than (HSR)."""
+        self.touch_lost: float | None = None
+        """When the hold's object was last first missed between the fingers (the hold lasts HOLD_GRACE)."""
         self.empty_check = False
 
     def _angle(self) -> float:
@@ -96,7 +114,20 @@ class SimGripper:
 
     @property
     def grasp_detected(self) -> bool:
-        return self._squeezed(sides=self.hold is None) is not None
+        """What the hand measures: the last command closed the fingers, that motion is over, and
+        the finger gap stayed open ``HELD_GAP`` short of where the fingers were sent (they stalled
+        on something). Not contacts nor the object's centre: those are :meth:`held_body`'s."""
+        if not self.closing or self.is_moving():
+            return False
+        gap = self.get_distance()
+        return gap > max(self.model.opening(self.target_angle), 0.0) + HELD_GAP
+
+    def held_body(self) -> int | None:
+        """Truth (for the oracle): the body the hand holds: the hold's object while the hold lasts,
+        else one both fingers squeeze with its centre between the pads."""
+        if self.hold is not None:
+            return self.hold[0]
+        return self._squeezed(sides=True)
 
     def is_moving(self) -> bool:
         return self.handle is not None and not self.handle.done
@@ -144,6 +175,7 @@ class SimGripper:
         return self.model.open_angle_for(self.get_distance()) - (LOCK_SQUEEZE if self.effort is not None else 0.0)
 
     def _release(self, keep_lock: bool = False) -> None:
+        self.touch_lost = None
         if not keep_lock:
             self.lock = None
             self.lost_since = None
@@ -175,7 +207,14 @@ class SimGripper:
         # the hold engages on a squeeze from the sides and lasts while both fingers touch the object
         # (held, a spoon turns in the fingers and its contact normals tilt: that is no release)
         obj = self._squeezed(sides=self.hold is None) if (self.closing or self.hold is not None) else None
-        if self.hold is not None and obj != self.hold[0]:
+        if self.hold is not None and obj == self.hold[0]:
+            self.touch_lost = None
+        elif self.hold is not None and (self.touch_lost is None or t - self.touch_lost < HOLD_GRACE):
+            # a touch missed for one step is no loss yet: the hold lasts HOLD_GRACE
+            if self.touch_lost is None:
+                self.touch_lost = t
+            obj = self.hold[0]
+        elif self.hold is not None:
             # contact lost: the hold ends with it; the fingers stay where they were for
             # LOSS_GRACE and take it again if it is still between them (the HSR's hand turning
             # from pointing down to carrying lost a fork's touch for a step; the fingers shut on

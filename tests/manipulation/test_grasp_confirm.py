@@ -129,3 +129,29 @@ def test_pads_resting_on_a_plate_from_above_do_not_hold_it() -> None:
 
 def test_pads_squeezing_from_the_sides_hold() -> None:
     assert _gripper((0.0, 1.0, 0.0))._squeezed() == 7
+
+
+def _measuring_hand(gap: float, closing: bool = True, moving: bool = False):  # type: ignore[no-untyped-def]
+    """A simulated HSR hand whose fingers read ``gap``, told to close fully (or to open)."""
+    from robots import load_robot
+    from robots.hal import ActionHandle
+    from sim.parts.gripper import SimGripper
+
+    g = SimGripper.__new__(SimGripper)
+    g.model = load_robot("hsr").gripper
+    g.closing, g.target_angle = closing, g.model.command_range[0 if closing else 1]
+    g.handle = ActionHandle("gripper")
+    if not moving:
+        g.handle.succeed()
+    g.get_distance = lambda: gap  # type: ignore[method-assign]
+    g._squeezed = lambda sides=True: (_ for _ in ()).throw(AssertionError("grasp_detected read contacts"))  # type: ignore[method-assign]
+    return g
+
+
+def test_grasp_detected_is_the_finger_gap_stalled_short_of_closed_not_contacts() -> None:
+    # the HAL's field is what a real hand measures: the fingers stopped short of where they were
+    # sent (a can: 6 cm), not a contact query (the fake throws if read) nor the object's centre
+    assert _measuring_hand(0.06).grasp_detected
+    assert not _measuring_hand(0.002).grasp_detected  # closed on nothing (a 2 mm pad gap)
+    assert not _measuring_hand(0.06, moving=True).grasp_detected  # still closing: nothing to tell yet
+    assert not _measuring_hand(0.13, closing=False).grasp_detected  # opened

@@ -40,11 +40,13 @@ def test_closing_on_a_can_and_lifting_10cm_lifts_the_can(make_backend, robot: st
     b = make_backend(robot)
     h, goal = _grasp_can(b)
     assert h.succeeded, h.error
-    # read after 0.1 s: since the HSR hand's hold lock (29ad90f) the can's contact flickers off for
-    # the one step after the squeeze succeeds (the hold re-engages the next step; a known sim
-    # artefact, noted for issue 10), and grasp_detected reads that step's contacts
-    settle(b, 0.1)
+    # read at once: the hand measures its fingers stalled on the can, and the truth says it is held
+    # through the step after the squeeze (its contact flickered off then, the hold let go: 29ad90f)
     assert b.robot.gripper.grasp_detected
+    for _ in range(3):
+        assert b.oracle.held_object() == "cola"
+        assert b.robot.gripper.hold is not None  # the hold never let go
+        b.step(0.05)
     z0 = b.oracle.object_pose("cola")[2, 3]
     up = goal.copy()
     up[2, 3] += 0.10
@@ -62,6 +64,7 @@ def test_closing_on_nothing_reports_empty(make_backend) -> None:
     assert run(b, b.robot.arm.move_to_neutral()).succeeded
     h = run(b, b.robot.gripper.apply_force(5.0))
     assert h.done and h.error == "empty" and not b.robot.gripper.grasp_detected
+    assert b.oracle.held_object() is None
 
 
 def _nozzle(r) -> np.ndarray:  # type: ignore[no-untyped-def]
