@@ -229,7 +229,7 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
 
     try:
         while True:
-            msg = requests.recv()
+            msg = _next_request(requests)
             if msg is None:
                 break
             t, bodies, cam, scan = msg
@@ -270,6 +270,27 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
         with contextlib.suppress(Exception), quiet_stdout():
             pc.disconnect()
     results.send(("closed", (time.process_time(), cost)))
+
+
+IDLE_POLL = 0.004
+"""Seconds an idle worker sleeps between looks at its request pipe (see :func:`_next_request`)."""
+
+
+def _next_request(requests: Any) -> Any:
+    """The next request, waited for on a timer, never by sleeping in a read of the pipe.
+
+    A process asleep in a pipe read is woken by the writer's ``write``, and Linux treats a pipe
+    wake-up as synchronous: the woken task is placed on, and may preempt, the *writer's* CPU, on
+    the assumption that the writer is about to wait for the answer. The run never waits, so its
+    thread was descheduled in the middle of a capture request (cProfile on tour2: 212 requests,
+    1.0 s of wall time inside ``write``, about 5 ms each, against ~20 us for a write that wakes
+    nobody) and then shared its CPU with the worker while the other core idled, its caches refilled
+    after every switch. Woken by its own timer instead, the worker wakes on the core it last ran on
+    and the run's writes wake nobody. The cost: up to :data:`IDLE_POLL` of latency per frame (the
+    frames are logged at their own capture times) and 250 short wake-ups a second while idle."""
+    while not requests.poll(0):
+        time.sleep(IDLE_POLL)
+    return requests.recv()
 
 
 @dataclass(frozen=True)
