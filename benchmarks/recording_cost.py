@@ -30,6 +30,13 @@ What it prints:
   recorder's own`` (timed directly with thread CPU clocks), the ``render worker``'s CPU seconds
   (its own process) and how much of it was its start, the simulated time, the images and file
   size, and whether the recorded run ended where the plain one did (from the world's truth).
+* ``the run's thread in the ticks, the recorder's hook left out``: CPU seconds of the thread that
+  ticks the mission, plain -> recorded, without the recorder's hook (timed directly). It runs the
+  same instructions in both runs (skills, physics, the robot's sensors and localiser: the runs end
+  identical), so a rise here is that thread running *slower* beside the render worker (a shared
+  physical core or cache, being preempted and migrated), not work the recording added; ``of it
+  the backend's step`` (physics, sensors, localiser); ``the hook`` (the recorder's work in the
+  ticks); ``preempted``: the thread's involuntary context switches during the ticks (getrusage).
 * Under it, the worker's CPU per image by phase (``pose`` its copy of the world, ``render``,
   ``noise``, ``encode``), per scan it cast, how many scans were the robot's own (the
   localiser's, logged as taken: no cast), and its start: ``renderer`` (loading EGL, done while
@@ -37,13 +44,16 @@ What it prints:
 * ``== MISSION``: the overhead of the summed wall times against the target (<= 10 %) and the
   spread of the pairs (min / median / max); ``CPU seconds``: main plain and recorded, plus the
   worker, as a total CPU overhead; the recorder's own CPU and the wait for the last frames as
-  shares of the plain runs' CPU and wall. On an idle 2-core machine the worker has a core to
+  shares of the plain runs' CPU and wall; the ticks' CPU without the hook summed (identical work:
+  its rise is the slowdown beside the worker). On an idle 2-core machine the worker has a core to
   itself and these two shares are the wall overhead; on a loaded one the worker's CPU competes
   with the mission and the wall overhead tends towards the total CPU overhead.
 * Last line: each mission's wall and CPU overhead. Exit status 1 if any recorded run changed
   what the robot did.
 
   homebot bench recording_cost --seeds 0-1 --repeats 2        # the figures reported for issue 12
+  homebot bench recording_cost --seeds 0-1 --repeats 2 --missions tour2   # only the longer mission (about 3 min idle)
+  homebot bench recording_cost --seeds 0-0 --repeats 2 --missions tour2 --pin   # run and worker on separate CPUs
   homebot bench recording_cost --seeds 0-1
   homebot bench recording_cost --seeds 0-0 --repeats 3 --missions smoke
   homebot bench recording_cost --seeds 0-0 --missions tour2 --image-hz 2
@@ -53,7 +63,9 @@ What it prints:
 from __future__ import annotations
 
 import argparse
+import contextlib
 import math
+import os
 import statistics
 import tempfile
 import time
@@ -91,8 +103,21 @@ def mission_file(name: str, tmp: Path) -> Path:
     raise SystemExit(f"unknown mission {name!r}: choose from smoke, tourN (e.g. tour2)")
 
 
-def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scale: float, fork_s: float) -> dict[str, Any]:
+def _pin(worker: Any, cpus: tuple[int, int] | None) -> None:
+    """``--pin``: this process's thread on ``cpus[0]`` and the render worker on ``cpus[1]``."""
+    if cpus is None:
+        return
+    os.sched_setaffinity(0, {cpus[0]})
+    if worker is not None and worker._res_ready.wait(10.0) and worker.proc is not None:
+        with contextlib.suppress(OSError):
+            os.sched_setaffinity(worker.proc.pid, {cpus[1]})
+
+
+def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scale: float, fork_s: float,
+        pin: tuple[int, int] | None = None) -> dict[str, Any]:
     """One run, timed from building the backend to closing it."""
+    import resource
+
     from engine.dsl.mission import global_blackboard, load, root_node
     from engine.runner import Runner
     from sim.backend import SimBackend
@@ -123,7 +148,28 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
             own += time.thread_time() - c
 
         runner.hooks[runner.hooks.index(tick)] = timed_tick
+    attach_cpu = own  # attach's part: not in the ticks
+    step_cpu = 0.0  # the backend's step on this thread (physics, the robot's sensors and localiser)
+    step = backend.step
+
+    def timed_step(dt: float) -> None:
+        nonlocal step_cpu
+        c = time.thread_time()
+        step(dt)
+        step_cpu += time.thread_time() - c
+
+    backend.step = timed_step  # type: ignore[method-assign]
+    affinity = os.sched_getaffinity(0) if pin is not None else None
+    workers0 = [c.worker for c in (rec.collectors if rec is not None else []) if getattr(c, "worker", None) is not None]
+    _pin(workers0[0] if workers0 else None, pin)
+    ru0 = resource.getrusage(resource.RUSAGE_THREAD)
+    t_run = time.thread_time()
     result = runner.run()
+    t_run = time.thread_time() - t_run
+    ru1 = resource.getrusage(resource.RUSAGE_THREAD)
+    in_ticks = own - attach_cpu  # the recorder's hook, inside the ticks
+    if affinity is not None:
+        os.sched_setaffinity(0, affinity)
     ran = time.perf_counter()
     if rec is not None:
         c = time.thread_time()
@@ -138,7 +184,10 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
     workers = [c.worker for c in sensors]
     for w in workers:  # its figures come once it has ended (the run does not wait for that)
         w.wait_closed()
-    return {"wall": wall, "build": built - t0, "run": ran - built, "close": closed - ran, "cpu": cpu, "worker_cpu": sum(w.cpu or 0.0 for w in workers),
+    return {"wall": wall, "build": built - t0, "run": ran - built, "close": closed - ran, "cpu": cpu,
+            "tick_cpu": t_run - in_ticks, "step_cpu": step_cpu, "hook_cpu": in_ticks,
+            "preempted": ru1.ru_nivcsw - ru0.ru_nivcsw,
+            "worker_cpu": sum(w.cpu or 0.0 for w in workers),
             "worker_start": sum(w.startup_cpu or 0.0 for w in workers),
             "own": own + sum(sum(w.thread_cpu.values()) for w in workers),
             "phases": {k: sum(w.phases.get(k, 0) for w in workers) for k in ("pose", "render", "noise", "encode", "scan",
@@ -165,7 +214,7 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
             path = tmp / f"{name}_s{seed}_{r}.mcap"
             order = [None, path] if k % 2 == 0 else [path, None]
             k += 1
-            runs = {("rec" if m else "plain"): one(mission, seed, m, args.image_hz, args.image_scale, fork_s)
+            runs = {("rec" if m else "plain"): one(mission, seed, m, args.image_hz, args.image_scale, fork_s, args.pin)
                     for m in order}
             plain, rec = runs["plain"], runs["rec"]
             d = math.dist(plain["pose"][:2], rec["pose"][:2])
@@ -182,6 +231,10 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
                   f"{rec['counts'].get('/camera/color', 0)} images, {path.stat().st_size / 1e6:.1f} MB; "
                   f"unchanged by recording: {'yes' if unchanged else f'NO ({d:.6f} m apart)'}"
                   + (f"; worker: {'; '.join(rec['errors'])}" if rec["errors"] else ""), flush=True)
+            print(f"   the run's thread in the ticks, the recorder's hook left out (the same work in both runs): "
+                  f"CPU {plain['tick_cpu']:.2f} -> {rec['tick_cpu']:.2f} s ({100 * (rec['tick_cpu'] / plain['tick_cpu'] - 1):+.1f} %), "
+                  f"of it the backend's step {plain['step_cpu']:.2f} -> {rec['step_cpu']:.2f} s; the hook {rec['hook_cpu']:.2f} s; "
+                  f"preempted {plain['preempted']} -> {rec['preempted']} times", flush=True)
             ph = rec["phases"]
             if ph["images"]:
                 print(f"   render worker per image: pose {1e3 * ph['pose'] / ph['images']:.1f} ms (all captures), "
@@ -204,6 +257,13 @@ def measure(name: str, mission: Path, seeds: list[int], repeats: int, args: argp
     print(f"   CPU seconds: main plain {plain_cpu:.2f}, recording {rec_cpu:.2f} ({100 * (rec_cpu / plain_cpu - 1):+.1f} %) "
           f"+ render worker {worker:.2f} = {100 * cpu_overhead:+.1f} % total; runs unchanged by recording: "
           f"{same}/{len(pairs)}", flush=True)
+    tp, tr = sum(p["tick_cpu"] for p, _ in pairs), sum(r["tick_cpu"] for _, r in pairs)
+    sp, sr = sum(p["step_cpu"] for p, _ in pairs), sum(r["step_cpu"] for _, r in pairs)
+    hook = sum(r["hook_cpu"] for _, r in pairs)
+    print(f"   the run's thread in the ticks without the recorder's hook (identical work): plain {tp:.2f}, recording "
+          f"{tr:.2f} s ({100 * (tr / tp - 1):+.1f} %; the backend's step {100 * (sr / sp - 1):+.1f} %); the hook "
+          f"{hook:.2f} s = {100 * hook / tp:+.1f} %; preempted {sum(p['preempted'] for p, _ in pairs)} -> "
+          f"{sum(r['preempted'] for _, r in pairs)} times", flush=True)
     waits = sum(r["close"] for _, r in pairs)
     print(f"   the recorder's own CPU in the main process (its hook, attach, close, the pipe threads; timed "
           f"directly, free of the run-to-run noise above): {own:.2f} s = {100 * own / plain_cpu:+.1f} % of the plain "
@@ -222,7 +282,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--image-hz", type=float, default=5.0, help="camera image rate of the recording (default 5)")
     ap.add_argument("--image-scale", type=float, default=0.5,
                     help="recorded image size relative to the camera's (default 0.5, as `homebot run --mcap`)")
+    ap.add_argument("--pin", action="store_true",
+                    help="pin the run's thread to one CPU and the render worker to another (plain runs: the same "
+                         "CPU for the run): tells a scheduler's placement from the cores' own interference")
     args = ap.parse_args(argv)
+    args.pin = None
+    if ap.parse_args(argv).pin:
+        cpus = sorted(os.sched_getaffinity(0))
+        if len(cpus) < 2:
+            raise SystemExit("--pin needs two CPUs")
+        args.pin = (cpus[0], cpus[-1])
     if args.repeats < 1:
         raise SystemExit("--repeats must be 1 or more")
     seeds = parse_seeds(args.seeds)
