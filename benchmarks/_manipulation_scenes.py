@@ -214,7 +214,8 @@ class HandScene:
     object: str
     person: str
     stance: tuple[float, float, float]
-    """Where the person stands (x, y, yaw): what the robot is told (``Person.position``)."""
+    """Where the person stands (x, y, yaw): for the simulated hand and the judge only; the robot
+    finds the person with its camera (``skills.manipulation.person_view``)."""
 
 
 def hand_scene(kind: str, robot: str, seed: int, out_dir: Path | None = None) -> HandScene:

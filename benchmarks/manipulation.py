@@ -282,28 +282,38 @@ def home_pick_episode(motion: str, robot: str, seed: int) -> dict:
         b.close()
 
 
+def _seen_err(logs: list[str], stance: tuple[float, float, float]) -> float | None:
+    """How far (m) the skill's last sighting of the person (its log: "a person seen at [x, y]",
+    "from 1.3 m, the person is at [x, y]") was from where they truly stand; None if it logged none."""
+    import re
+
+    got = [m for line in logs for m in re.findall(r"(?:seen at|person is at) \[([-0-9.]+), ([-0-9.]+)\]", line)]
+    if not got:
+        return None
+    x, y = map(float, got[-1])
+    return round(math.hypot(x - stance[0], y - stance[1]), 3)
+
+
 def hand_episode(kind: str, robot: str, seed: int) -> dict:
     """A person in a seeded room (``_manipulation_scenes.hand_scene``) and a simulated hand
     (``sim.people_hands``). ``take``: the person holds the object out and puts it in the robot's
     open hand (take_from_person); success: the skill said so and the object is in the gripper, off
     the floor (truth). ``hand_over``: the object is staged in the robot's hand; the robot holds it
     out, the person grips and pulls, the wrist feels it (hand_over); success: the skill said so
-    and the object is in the person's hand, not the gripper (truth). The robot is told where the
-    person stands (``Person.position``), as a task would be after finding them."""
+    and the object is in the person's hand, not the gripper (truth). The robot is told nothing of
+    the person: the skill finds them with the people detector (its own camera) and faces them."""
     from _manipulation_scenes import hand_scene
 
     from sim.backend import SimBackend
     from sim.people_hands import PersonHand, stage_in_hand
-    from skills.perception.models import Person
 
     sc = hand_scene(kind, robot, seed)
     b = SimBackend(robot, world=sc.path, seed=seed, echo=None, people=True)
     try:
         hand = PersonHand(b, sc.person)
-        person = Person(position=[sc.stance[0], sc.stance[1], 1.2])
         if kind == "take":
             hand.give(sc.object)
-            out, t, logs, _ = run_skill(b, "take_from_person", {"what": sc.object}, {"person": person}, hooks=(hand.hook,))
+            out, t, logs, _ = run_skill(b, "take_from_person", {"what": sc.object}, {}, hooks=(hand.hook,))
             for _ in range(10):
                 b.step(0.05)
             # in the gripper: near the finger tips, or (a small fruit sinks into a palm-up hand,
@@ -313,18 +323,20 @@ def hand_episode(kind: str, robot: str, seed: int) -> dict:
             held = _held(b, sc.object) or cradled
             z = float(b.oracle.object_pose(sc.object)[2, 3])
             ok = out == "succeeded" and held and z > 0.3
-            return _judged(out, t, logs, ok, object=sc.object, held=held, z=round(z, 3), person=hand.events)
+            return _judged(out, t, logs, ok, object=sc.object, held=held, z=round(z, 3), person=hand.events,
+                           seen_err=_seen_err(logs, sc.stance))
         if not stage_in_hand(b, sc.object):
             return {"outcome": "not_staged", "success": False, "time": 0.0, "object": sc.object,
                     "reason": "staging could not put the object in the robot's hand"}
         hand.take()
-        out, t, logs, _ = run_skill(b, "hand_over", {}, {"person": person}, hooks=(hand.hook,))
+        out, t, logs, _ = run_skill(b, "hand_over", {}, {}, hooks=(hand.hook,))
         for _ in range(20):
             hand.step(b.time)
             b.step(0.05)
         given = hand.holds(sc.object) and not _held(b, sc.object)
         ok = out == "succeeded" and given
-        return _judged(out, t, logs, ok, object=sc.object, in_person_hand=given, person=hand.events)
+        return _judged(out, t, logs, ok, object=sc.object, in_person_hand=given, person=hand.events,
+                       seen_err=_seen_err(logs, sc.stance))
     finally:
         b.close()
 

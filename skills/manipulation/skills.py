@@ -475,40 +475,34 @@ class HandOverParams(_P):
 
 
 class HandOver(ManipulationSkill):
-    """Hold the object out at chest height facing the ``person`` and let go when the wrist feels
-    the person pull (4.3: the motions are used for handing over too)."""
+    """Hold the object out at the chest height of the person the camera sees, facing them, and
+    let go when the wrist feels the person pull (4.3: the motions are used for handing over too).
+    Where they stand and how tall they are come from the people detector
+    (:mod:`skills.manipulation.person_view`); a ``person`` input (``find_person``'s) is only where
+    to look first. ``not_found``: the camera saw nobody."""
 
     name = "hand_over"
     Params = HandOverParams
-    outcomes = (SUCCEEDED, "no_pull", "not_holding", "not_reachable", FAILED)
+    outcomes = (SUCCEEDED, "no_pull", "not_holding", "not_found", "not_reachable", FAILED)
     inputs = {"person": Person}
     outputs = {"held": str}
     requires = ("base", "arm", "gripper", "wrist_ft")
 
     async def run(self) -> str:
-        import math
-
         import numpy as np
 
-        from skills.manipulation.body import R_HORIZONTAL, heading_to, pose
+        from skills.manipulation.body import R_HORIZONTAL, pose
+        from skills.manipulation.person_view import approach_person, hold_out_pose
 
         body = self.body()
         if body.gap() < body.p.min_gap:
             return self.fail("not_holding", "the hand is empty (fingers closed)")
-        person: Person = self.read("person")
-        b = body.base_pose()
-        yaw = heading_to(b, person.position)
-        dist = math.hypot(person.position[0] - b.x, person.position[1] - b.y)
-        step = max(dist - 0.9, 0.0)  # stand about 0.9 m from the person, facing them
-        goal = Pose2D(b.x + step * math.cos(yaw), b.y + step * math.sin(yaw), yaw)
-        if await body.base_to(goal) != "done":
-            return self.fail("not_reachable", "the base did not reach the person")
-        T = None
-        for x in (0.5, 0.45, 0.4, 0.35, 0.3):
-            cand = body.palm_for_tip(R_HORIZONTAL, [x, getattr(body.kin, "arm_plane_offset", 0.0), body.p.chest_height])
-            if body.solve(cand) is not None:
-                T = cand
-                break
+        person, outcome, why = await approach_person(self, body, self.read("person"))  # 0.9 m away, facing them
+        if person is None:
+            return self.fail(outcome, why)
+        if body.gap() < body.p.min_gap:  # lost on the way (or taken before it was held out)
+            return self.fail("not_holding", "the hand is empty after the approach (fingers closed)")
+        T = hold_out_pose(body, R_HORIZONTAL, person, (0.5, 0.45, 0.4, 0.35, 0.3))
         if T is None or await body.to_pose(T) not in ("done", "stalled"):
             return self.fail("not_reachable", "the hand cannot reach out at chest height")
         await self.sleep(0.5)

@@ -955,36 +955,28 @@ class TakeParams(_P):
 
 
 class TakeFromPerson(ManipulationSkill):
-    """Give Me a Hand: face the ``person`` at arm's length, hold the open hand out palm up at
-    chest height, and close it when the wrist feels something arrive (its weight); confirm by the
-    finger gap. ``nothing_given`` leaves the hand open and withdraws it."""
+    """Give Me a Hand: face the person the camera sees at arm's length, hold the open hand out
+    palm up at their chest height, and close it when the wrist feels something arrive (its
+    weight); confirm by the finger gap. Where they stand and how tall they are come from the people
+    detector (:mod:`skills.manipulation.person_view`); a ``person`` input is only where to look
+    first. ``nothing_given`` leaves the hand open and withdraws it; ``not_found``: nobody seen."""
 
     name = "take_from_person"
     Params = TakeParams
-    outcomes = (SUCCEEDED, "nothing_given", "grasp_failed", "not_reachable", FAILED)
+    outcomes = (SUCCEEDED, "nothing_given", "grasp_failed", "not_found", "not_reachable", FAILED)
     inputs = {"person": Person}
     outputs = {"held": str}
     requires = ("base", "arm", "gripper", "wrist_ft")
 
     async def run(self) -> str:
-        from skills.manipulation.body import heading_to
+        from skills.manipulation.person_view import approach_person, hold_out_pose
 
         body = self.body()
-        person: Person = self.read("person")
-        b = body.base_pose()
-        yaw = heading_to(b, person.position)
-        dist = math.hypot(person.position[0] - b.x, person.position[1] - b.y)
-        step = max(dist - 0.9, 0.0)  # about 0.9 m from the person, facing them
-        if await body.base_to(Pose2D(b.x + step * math.cos(yaw), b.y + step * math.sin(yaw), yaw)) != "done":
-            return self.fail("not_reachable", "the base did not reach the person")
+        person, outcome, why = await approach_person(self, body, self.read("person"))  # 0.9 m away, facing them
+        if person is None:
+            return self.fail(outcome, why)
         await body.open_hand()
-        off = float(getattr(body.kin, "arm_plane_offset", 0.0))
-        T = None
-        for x in (0.45, 0.4, 0.35, 0.3):
-            cand = body.palm_for_tip(R_PALM_UP, [x, off, body.p.chest_height])
-            if body.solve(cand) is not None:
-                T = cand
-                break
+        T = hold_out_pose(body, R_PALM_UP, person, (0.45, 0.4, 0.35, 0.3))
         if T is None or await body.to_pose(T) not in ("done", "stalled"):
             return self.fail("not_reachable", "the hand cannot reach out palm up at chest height")
         await self.sleep(0.5)
