@@ -3,6 +3,7 @@
 # the desk". The robot is at the place (the language drives there first); people are counted by
 # looking around, objects from what perception sees and remembers on the placement, after the
 # head looked it over (one frame from the approach pose missed the cleaner on the hallway cabinet). `count`.
+# A placement behind a door (the refrigerator) is opened first and closed after.
 version: 1
 name: count
 description: Count objects or people where the robot is; hand back count.
@@ -22,6 +23,7 @@ outputs:
   count: {type: any, default: 0}
 blackboard:
   name: {type: str, default: ""}
+  door: {type: str, default: "", doc: "the placement opened here (closed at the end)"}
 outcomes: [succeeded, failed]
 initial: people_or_objects
 states:
@@ -37,11 +39,27 @@ states:
   name_object:
     skill: name_of
     params: {value: $object}
-    transitions: {succeeded: look_over, failed: name_category}
+    transitions: {succeeded: shut_where, failed: name_category}
   name_category:
     skill: name_of
     params: {value: $category}
-    transitions: {succeeded: look_over, failed: report}
+    transitions: {succeeded: shut_where, failed: report}
+  shut_where:                        # behind a door (the refrigerator): open it first, close it after
+    skill: shut_placement
+    params: {location: $where}
+    transitions: {shut: open_it, else: look_over}
+  open_it:
+    skill: open_fridge
+    params: {location: $where, arc_deg: 90}
+    transitions: {succeeded: mark_open, else: report}
+  mark_open:
+    skill: set
+    params: {key: door, value: $where}
+    transitions: {else: back_in_front}
+  back_in_front:                     # open_fridge leaves the robot beside the leaf: look in from the front
+    skill: navigate
+    params: {to: $where}
+    transitions: {else: look_over}
   look_over:                         # the head looks over the placement (several views) into memory first
     skill: find_object
     params: {what: $name, location: $where, navigate: false, max_views: 5}
@@ -49,8 +67,24 @@ states:
   count_objects:
     skill: count_objects
     params: {what: $name, location: $where}
-    transitions: {succeeded: succeeded, failed: report}
+    transitions: {succeeded: close_ok, failed: report}
   report:
     skill: say
     params: {text: "I could not count them."}
+    transitions: {else: close_failed}
+  close_ok:                          # the door opened here is shut again
+    skill: check
+    params: {condition: "$door != ''"}
+    transitions: {succeeded: close_it, failed: succeeded}
+  close_it:
+    skill: close_fridge
+    params: {location: $door}
+    transitions: {else: succeeded}
+  close_failed:
+    skill: check
+    params: {condition: "$door != ''"}
+    transitions: {succeeded: close_it_failed, failed: failed}
+  close_it_failed:
+    skill: close_fridge
+    params: {location: $door}
     transitions: {else: failed}

@@ -1,6 +1,7 @@
 # yaml-language-server: $schema=../homebot.schema.json
 # Task machine of `describe`: "describe the person at the desk", "the biggest object on the desk".
-# The sentence to report is `answer` (the language's `$answer`, said by a later `say`).
+# The sentence to report is `answer` (the language's `$answer`, said by a later `say`). Objects on a
+# placement behind a door (the refrigerator) are looked at with the door opened, and it is closed after.
 version: 1
 name: describe
 description: Describe a person's looks, or the objects somewhere; hand back answer.
@@ -16,13 +17,30 @@ outputs:
   answer: {type: any, default: null}
 blackboard:
   name: {type: str, default: ""}
+  door: {type: str, default: "", doc: "the placement opened here (closed at the end)"}
 outcomes: [succeeded, failed]
 initial: person_or_objects
 states:
   person_or_objects:
     skill: check
     params: {condition: "$what == 'objects' or $category != null"}
-    transitions: {succeeded: name_category, failed: person_given}
+    transitions: {succeeded: shut_where, failed: person_given}
+  shut_where:                        # behind a door (the refrigerator): open it first, close it after
+    skill: shut_placement
+    params: {location: $where}
+    transitions: {shut: open_it, else: name_category}
+  open_it:
+    skill: open_fridge
+    params: {location: $where, arc_deg: 90}
+    transitions: {succeeded: mark_open, else: report}
+  mark_open:
+    skill: set
+    params: {key: door, value: $where}
+    transitions: {else: back_in_front}
+  back_in_front:                     # open_fridge leaves the robot beside the leaf: look in from the front
+    skill: navigate
+    params: {to: $where}
+    transitions: {else: name_category}
   name_category:                     # "the largest object on the bookshelf" names no category: look for anything
     skill: name_of
     params: {value: $category}

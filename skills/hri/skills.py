@@ -293,6 +293,59 @@ class StorageLocation(Skill):
         return SUCCEEDED
 
 
+SHUT_KINDS = {"refrigerator"}
+"""Placements behind a door a skill can open (``open_fridge`` / ``close_fridge``): a pick, a look
+or a count there opens the door first and closes it after."""
+
+
+class ShutPlacementParams(_P):
+    location: Any = Field(None, description="a location name (or null: nothing to open)")
+
+
+class ShutPlacement(Skill):
+    """Whether a placement stands behind a door to open before the robot can see or reach into
+    it: ``shut`` for a refrigerator of the world file's furniture (its ``kind``), ``open`` for
+    anything else, a room, no location or no world file. It reads the arena's annotation, as
+    ``storage_location`` does - never the simulator - so it says what the door is, not whether
+    it stands open now: the task machines keep that (``opened``) from their own open and close."""
+
+    name = "shut_placement"
+    Params = ShutPlacementParams
+    outcomes = ("shut", "open")
+    success_outcomes = ("shut", "open")  # an answer either way (a behaviour tree's condition)
+
+    def update(self) -> str:
+        word = name_of(self.params.location)
+        wp = self.ctx.world_path
+        if not word or wp is None:
+            return "open"
+        import yaml
+        from pathlib import Path
+
+        arena = yaml.safe_load(Path(wp).read_text(encoding="utf-8")) or {}
+        kinds = {f.get("name"): f.get("kind") for f in arena.get("furniture", []) or []}
+        return "shut" if kinds.get(word) in SHUT_KINDS else "open"
+
+
+class LeftOpen(Skill):
+    """The placement an earlier task opened and left open for this one (the queue's ``opened``,
+    written by ``find_object``'s machine after ``open_fridge``): ``open`` writing it to ``door``,
+    else ``none``. A skill rather than a condition: a condition on a key no task wrote yet is an
+    error, and a ``pick`` may run with no ``find_object`` before it."""
+
+    name = "left_open"
+    outcomes = ("open", "none")
+    success_outcomes = ("open", "none")
+    outputs = {"door": str}
+
+    def update(self) -> str:
+        door = name_of(self.ctx.blackboard.get("opened", None))
+        if not door:
+            return "none"
+        self.write("door", door)
+        return "open"
+
+
 from skills.hri.follow import FollowPerson as _FollowPerson
 from skills.hri.follow import GoToPerson as _GoToPerson
 

@@ -124,3 +124,38 @@ def test_describe_objects_without_a_category_looks_the_placement_over_for_anythi
     run = run_mission(DATA / "describe_any.yaml", stubs={"find_object": "not_found@2", "describe_objects": "succeeded@1"})
     assert run.outcome == "succeeded"
     assert run.entered("describe_any/t1/describe/look_over_all") and not run.entered("describe_any/t1/describe/look_over")
+
+
+def test_a_shut_placement_is_opened_before_the_look_and_closed_after_the_pick() -> None:
+    """The referee stages an object named IN the refrigerator there, behind its shut door: find_object
+    opens it (open_fridge) before it looks, pick closes it (close_fridge) once the cola is held, and a
+    count on it opens and closes it itself. A door that will not open is said, not looked through."""
+    from engine.registry import skills as registered
+    from engine.skill import SUCCEEDED, Skill
+    from skills.perception.models import ObjectPose
+
+    real = registered()["find_object"]
+
+    class SeesCola(Skill):  # find_object on dry: the cola seen on the shelf
+        name, Params, outcomes, outputs = "find_object", real.Params, real.outcomes, real.outputs
+
+        def update(self) -> str:
+            self.write("object", ObjectPose(label="cola", position=[0.5, 8.4, 0.7], axes=[[1, 0, 0], [0, 1, 0], [0, 0, 1]],
+                                            extent=[0.066, 0.066, 0.12]))
+            return SUCCEEDED
+
+    skills = {**registered(), "find_object": SeesCola}
+    stubs = {"shut_placement": "shut@1", "open_fridge": "succeeded@20", "pick": "succeeded@4",
+             "close_fridge": "succeeded@15", "count_objects": "succeeded@1"}
+    run = run_mission(DATA / "fridge_pick.yaml", stubs=stubs, skills=skills)
+    assert run.outcome == "succeeded"
+    order = [p for p in ("fridge_pick/t1/find_object/open_it", "fridge_pick/t1/find_object/look_where_said",
+                         "fridge_pick/t2/pick/to_placement", "fridge_pick/t2/pick/grasp_inside", "fridge_pick/t2/pick/close_it",
+                         "fridge_pick/t3/count/open_it", "fridge_pick/t3/count/count_objects", "fridge_pick/t3/count/close_it")]
+    assert all(run.entered(p) for p in order)
+    assert not run.entered("fridge_pick/t1/find_object/close_it")  # left open for the pick
+    stuck = run_mission(DATA / "fridge_pick.yaml", stubs={**stubs, "open_fridge": "door_stuck@20"}, skills=skills)
+    assert stuck.outcome == "failed" and not stuck.entered("fridge_pick/t1/find_object/look_where_said")
+    assert "say: I could not open the refrigerator to find the cola." in stuck.logs()
+    gone = run_mission(DATA / "fridge_pick.yaml", stubs={**stubs, "find_object": "not_found@3"}, skills=skills)
+    assert gone.entered("fridge_pick/t1/find_object/close_it") and gone.entered("fridge_pick/t1/find_object/search_elsewhere")
