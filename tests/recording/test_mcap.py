@@ -103,10 +103,84 @@ def test_sim_run_channels_counts_and_poses(tmp_path: Path) -> None:
     links = {link.get("name") for link in urdf.iter("link")}
     frames = {t.child_frame_id for _t, _s, m in messages(out, {"/tf"}) for t in m.transforms}
     assert urdf.tag == "robot" and frames - {"odom"} <= links and len(frames & links) > 20
+    _check_what_foxglove_reads(out)
     # recording changes nothing: the same run without it leaves the byte-identical trace
     plain = tmp_path / "plain.jsonl"
     main(["run", str(ROOT / "missions/smoke.yaml"), "--trace", str(plain), "--max-time", "2"])
     assert plain.read_bytes() == tr.read_bytes()
+
+
+def _check_what_foxglove_reads(path: Path) -> None:
+    """What Foxglove needs to show the robot in its map (the app itself cannot run here): every
+    protobuf channel declares Foxglove's own published schema for its message (the SDK's
+    FileDescriptorSet, byte for byte) and every message decodes with the schema the *file*
+    declares and re-encodes to the same bytes; every JSON message validates against its channel's
+    JSON schema; the frames of ``/tf`` form one tree rooted at ``map`` (map -> odom ->
+    base_footprint -> every link) that holds every frame another channel names (the camera's, the
+    laser's, the map's, the truth's parent); the URDF on ``/robot_description`` is that tree:
+    its joints are the transforms' parent/child pairs and it names no mesh file (nothing to load)."""
+    import xml.etree.ElementTree as ET
+
+    import foxglove.messages as fm
+    import jsonschema
+    from mcap.reader import make_reader
+
+    from engine.recording.decode import _protobuf_class
+
+    cache: dict[int, object] = {}
+    frames_used: dict[str, set[str]] = {}
+    parents: dict[str, str] = {}
+    urdf = None
+    with open(path, "rb") as f:
+        reader = make_reader(f)
+        summary = reader.get_summary()
+        for schema in summary.schemas.values():
+            if schema.encoding == "protobuf":
+                assert schema.name.startswith("foxglove."), schema.name
+                own = getattr(fm, schema.name.removeprefix("foxglove.")).get_schema()
+                assert own.encoding == "protobuf" and bytes(own.data) == schema.data, schema.name
+            else:
+                assert schema.encoding == "jsonschema", schema.name
+        for schema, channel, msg in reader.iter_messages():
+            if channel.message_encoding == "protobuf":
+                value = _protobuf_class(schema, cache).FromString(msg.data)
+                assert value.SerializeToString() == msg.data, channel.topic
+                fid = getattr(value, "frame_id", "")
+                if fid:
+                    frames_used.setdefault(channel.topic, set()).add(fid)
+                for tf in getattr(value, "transforms", ()):
+                    if channel.topic == "/tf":
+                        assert parents.setdefault(tf.child_frame_id, tf.parent_frame_id) == tf.parent_frame_id
+                    else:
+                        frames_used.setdefault(channel.topic, set()).add(tf.parent_frame_id)
+            else:
+                assert channel.message_encoding == "json", channel.topic
+                value = json.loads(msg.data)
+                jsonschema.validate(value, json.loads(schema.data))
+                if channel.topic == "/robot_description":
+                    urdf = ET.fromstring(value["data"])
+
+    def root(frame: str) -> str:
+        seen = set()
+        while frame in parents:
+            assert frame not in seen, f"/tf has a cycle through {frame}"
+            seen.add(frame)
+            frame = parents[frame]
+        return frame
+
+    assert parents["odom"] == "map" and parents["base_footprint"] == "odom"
+    assert {root(f) for f in parents} == {"map"}
+    for topic in ("/camera/color", "/camera/depth", "/camera/calibration", "/scan", "/map", "/truth/tf"):
+        for fid in frames_used[topic]:
+            assert fid == "map" or root(fid) == "map", (topic, fid)
+    assert urdf is not None
+    joints = {(j.find("parent").get("link"), j.find("child").get("link")): j.get("name") for j in urdf.iter("joint")}
+    planar = {pc for pc, name in joints.items() if name.startswith("odom_")}  # odom -> ... -> base_footprint: /tf's one hop
+    assert {p for p, _c in planar} - {c for _p, c in planar} == {"odom"} and ("odom", "base_footprint") not in joints
+    assert {c for _p, c in planar} - {p for p, _c in planar} == {"base_footprint"}
+    pairs = {(p, c) for c, p in parents.items() if c not in ("odom", "base_footprint")}
+    assert pairs == set(joints) - planar  # the model's other joints, each posed by /tf under its own parent
+    assert not [m.get("filename") for m in urdf.iter("mesh")]
 
 
 def test_detections_become_labelled_boxes(tmp_path: Path) -> None:
