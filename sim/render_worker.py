@@ -272,8 +272,9 @@ def _loop(setup: dict[str, Any], requests: Any, results: Any, warm: tuple[Any, i
     results.send(("closed", (time.process_time(), cost)))
 
 
-IDLE_POLL = 0.004
-"""Seconds an idle worker sleeps between looks at its request pipe (see :func:`_next_request`)."""
+IDLE_POLL = (0.001, 0.02)
+"""Seconds an idle worker sleeps between looks at its request pipe (see :func:`_next_request`):
+the first sleep after a request, growing by half each time up to the second."""
 
 
 def _next_request(requests: Any) -> Any:
@@ -286,10 +287,13 @@ def _next_request(requests: Any) -> Any:
     1.0 s of wall time inside ``write``, about 5 ms each, against ~20 us for a write that wakes
     nobody) and then shared its CPU with the worker while the other core idled, its caches refilled
     after every switch. Woken by its own timer instead, the worker wakes on the core it last ran on
-    and the run's writes wake nobody. The cost: up to :data:`IDLE_POLL` of latency per frame (the
-    frames are logged at their own capture times) and 250 short wake-ups a second while idle."""
+    and the run's writes wake nobody. The cost: up to 20 ms of latency per frame (the frames are
+    logged at their own capture times; the recorder's close may wait that much longer) and, once
+    idle, 50 short wake-ups a second."""
+    wait, longest = IDLE_POLL
     while not requests.poll(0):
-        time.sleep(IDLE_POLL)
+        time.sleep(wait)
+        wait = min(wait * 1.5, longest)
     return requests.recv()
 
 
