@@ -29,6 +29,7 @@ import cv2
 import numpy as np
 import yaml
 
+from engine.errors import HomebotError
 from sim.studio import CutOut, RoomView
 
 MIN_VISIBLE = 0.35
@@ -67,22 +68,37 @@ def _light(rgb: np.ndarray, rng: np.random.Generator, strength: float = 1.0) -> 
     return np.clip(rgb.astype(np.float32) * gain * tint, 0, 255)
 
 
-def composite(view: RoomView, K, bank: CutOutBank, rng: np.random.Generator, max_objects: int = 7  # type: ignore[no-untyped-def]
-              ) -> tuple[np.ndarray, list[tuple[int, float, float, float, float]]]:
-    """One training image from ``view``: (rgb uint8, boxes as (class, x0, y0, x1, y1) pixels)."""
+def composite(view: RoomView, K, bank: CutOutBank, rng: np.random.Generator, max_objects: int = 7,  # type: ignore[no-untyped-def]
+              focus: list[int] | None = None) -> tuple[np.ndarray, list[tuple[int, float, float, float, float]]]:
+    """One training image from ``view``: (rgb uint8, boxes as (class, x0, y0, x1, y1) pixels).
+
+    ``focus`` (class indices) makes a hard-example image: three to seven objects, half of them of the
+    focus classes, and most stood 5-16 cm from one placed before on the same surface, so they hide
+    one another as the world's arrangements do (a pair of bottles on the side table, one behind the
+    other; bottles behind the coffee table's fruit), which independent placements almost never did.
+    """
     h, w = view.rgb.shape[:2]
     img = view.rgb.astype(np.float32)
     bg_depth = np.nan_to_num(view.depth, nan=100.0)
-    n = int(rng.integers(1, max_objects + 1))
+    n = int(rng.integers(3 if focus else 1, max_objects + 1))
     cam = view.pose[:3, 3]
     plans = []  # (depth, cls, cutout, u, v, scale)
+    stood: list[tuple[int, float, float]] = []  # (surface index, dx, dy) of the objects stood on a surface so far
     for _ in range(n):
-        cls = int(rng.integers(len(bank.by_class)))
+        cls = int(rng.choice(focus)) if focus and rng.random() < 0.5 else int(rng.integers(len(bank.by_class)))
         placed = False
-        if view.surfaces and rng.random() < 0.75:
+        if view.surfaces and rng.random() < (0.9 if focus else 0.75):
             for _try in range(12):
-                _name, c, yaw, half = view.surfaces[int(rng.integers(len(view.surfaces)))]
-                dx, dy = rng.uniform(-half[0], half[0]), rng.uniform(-half[1], half[1])
+                if focus and stood and rng.random() < 0.75:  # beside or behind one already there
+                    si, px, py = stood[int(rng.integers(len(stood)))]
+                    _name, c, yaw, half = view.surfaces[si]
+                    a, r = rng.uniform(0, 2 * math.pi), rng.uniform(0.05, 0.16)
+                    dx = float(np.clip(px + r * math.cos(a), -half[0], half[0]))
+                    dy = float(np.clip(py + r * math.sin(a), -half[1], half[1]))
+                else:
+                    si = int(rng.integers(len(view.surfaces)))
+                    _name, c, yaw, half = view.surfaces[si]
+                    dx, dy = rng.uniform(-half[0], half[0]), rng.uniform(-half[1], half[1])
                 p = c + np.array([math.cos(yaw) * dx - math.sin(yaw) * dy, math.sin(yaw) * dx + math.cos(yaw) * dy, 0.0])
                 u, v, z = _project(K, view.pose, p)
                 if not (8 <= u < w - 8 and 8 <= v < h - 2) or z > 4.0:
@@ -93,6 +109,7 @@ def composite(view: RoomView, K, bank: CutOutBank, rng: np.random.Generator, max
                 el = math.atan2(-ray[2], math.hypot(ray[0], ray[1]))
                 cut = bank.nearest(cls, el, rng)
                 plans.append((z, cls, cut, u, v, cut.depth / z * rng.uniform(0.95, 1.05), True))
+                stood.append((si, float(dx), float(dy)))
                 placed = True
                 break
         if not placed:
@@ -186,16 +203,21 @@ def size_siblings(library: dict) -> list[list[str]]:  # type: ignore[type-arg]
 
 def build_dataset(world_name: str, out: Path, images: int = 3000, seed: int = 0, views_per_model: int = 72,
                   backgrounds: int | None = None, val_share: float = 0.1, egl: bool = True,
-                  progress: Callable[[str, int, int], None] | None = None) -> dict:
+                  progress: Callable[[str, int, int], None] | None = None, focus: list[str] | None = None) -> dict:
     """Render, composite and write the data set; returns what was written (for the CLI's summary).
 
     ``progress(stage, done, total)`` is called as work proceeds (the CLI draws rich bars with it).
+    ``focus`` names classes to build hard examples of (:func:`composite`): a fine-tune's extra data.
     """
     from sim.studio import RoomCamera, Studio
     from sim.worlds.loader import load_world
 
     world = load_world(world_name, seed=seed)
     names = list(world.library)
+    unknown = sorted(set(focus or ()) - set(names))
+    if unknown:
+        raise HomebotError(f"--focus: {', '.join(unknown)} not in the object library", hint=", ".join(names))
+    focus_ids = [names.index(n) for n in focus] if focus else None
     rng = np.random.default_rng(seed)
     report = progress or (lambda stage, done, total: None)
     out = Path(out)
@@ -227,7 +249,7 @@ def build_dataset(world_name: str, out: Path, images: int = 3000, seed: int = 0,
     for i in range(images):
         split = "val" if i >= images - n_val else "train"
         view = views[int(rng.integers(len(views)))]
-        rgb, boxes = composite(view, rooms.K, bank, rng)
+        rgb, boxes = composite(view, rooms.K, bank, rng, focus=focus_ids)
         stem = f"{i:06d}"
         cv2.imwrite(str(out / "images" / split / f"{stem}.jpg"), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR), [cv2.IMWRITE_JPEG_QUALITY, 92])
         h, w = rgb.shape[:2]
@@ -242,7 +264,7 @@ def build_dataset(world_name: str, out: Path, images: int = 3000, seed: int = 0,
         "sizes": {n: class_geometry(world.library[n]) for n in names},
         "siblings": size_siblings(world.library),
         "profiles": {n: p for n in names if (p := class_profile(world.library[n])) is not None},
-        "homebot": {"world": world_name, "seed": seed, "images": images, "views_per_model": views_per_model,
+        "homebot": {"world": world_name, "seed": seed, "images": images, "views_per_model": views_per_model, "focus": focus or [],
                     "backgrounds": len(views), "renderer": rooms.renderer_name,
                     "camera": {"width": rooms.K.width, "height": rooms.K.height, "fx": rooms.K.fx}},
     }

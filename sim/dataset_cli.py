@@ -22,6 +22,7 @@ DESCRIPTION = (
 EPILOG = """examples:
   homebot dataset build --world apartment --out data/apartment            # 3000 images, ~4 min
   homebot dataset build --world apartment --out /tmp/tiny --images 8 --views 6
+  homebot dataset build --world apartment --out data/bottles --images 1200 --seed 3000 --focus 'iced tea,water'
 """
 
 
@@ -38,6 +39,9 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     b.add_argument("--views", type=int, default=72, help="turntable views per model (default 72)")
     b.add_argument("--backgrounds", type=int, default=None, help="room views to render (default min(images, 400))")
     b.add_argument("--seed", type=int, default=0, help="random seed of views, placements and jitter (default 0)")
+    b.add_argument("--focus", default=None, help="comma-separated classes to build hard examples of (a fine-tune's extra "
+                   "data): half the objects of those classes, most stood 5-16 cm from another so they hide each other, "
+                   "e.g. 'iced tea,water'")
 
 
 def run(args: argparse.Namespace) -> int:
@@ -73,7 +77,8 @@ def run(args: argparse.Namespace) -> int:
             bar.update(tasks[stage], completed=done)
 
         report = build_dataset(args.world, out, images=args.images, seed=args.seed, views_per_model=args.views,
-                               backgrounds=args.backgrounds, progress=progress)
+                               backgrounds=args.backgrounds, progress=progress,
+                               focus=[n.strip() for n in args.focus.split(",") if n.strip()] if args.focus else None)
     rare = min(report["per_class"].items(), key=lambda kv: kv[1])
     print(f"wrote {out}/data.yaml: {report['images']} images ({report['val']} val), {report['boxes']} boxes of "
           f"{len(report['per_class'])} classes (fewest: {rare[0]} {rare[1]}), {report['cutouts']} cut-outs, "

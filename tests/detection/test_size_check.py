@@ -14,6 +14,7 @@ import pytest
 from robots.hal import CameraIntrinsics, RGBDImage
 from skills.perception.detectors.centernet import decode_centernet, decode_checked
 from skills.perception.detectors.sizecheck import (
+    bare_surface,
     likelihood,
     measure,
     profile_likelihood,
@@ -145,10 +146,8 @@ def test_without_depth_or_pose_the_check_stands_aside() -> None:
     assert not usable(RGBDImage(image.rgb, image.depth, K, np.eye(4)))  # a bare PNG's pose
 
 
-def test_a_box_standing_against_the_wall_behind_a_counter_is_measured_over_the_counter_only() -> None:
-    """A 20 cm tall box 1 cm in front of the wall at a counter's back: its side face runs into the
-    wall without a depth jump, so what stands above the counter reaches past the region looked at;
-    only what stands over the counter (nearer than its far edge) is the box."""
+def _box_at_wall() -> tuple[RGBDImage, np.ndarray]:
+    """A 5 x 15 x 20 cm box on a counter top 0.90 m high, 1 cm in front of the wall at its back."""
     top, wall = 0.90, 0.60  # counter top height; the wall's x (the counter's back edge)
     lo, hi = np.array([wall - 0.06, -0.075, top]), np.array([wall - 0.01, 0.075, top + 0.20])  # 5 x 15 x 20 cm
     eye = np.array([-0.15, -0.25, 1.02])
@@ -165,7 +164,15 @@ def test_a_box_standing_against_the_wall_behind_a_counter_is_measured_over_the_c
     depth = np.minimum(np.minimum(t_wall, t_top), t_box).astype(np.float32)  # optical z: the ray's z component is 1
     depth += np.random.default_rng(5).normal(0, 0.0008, depth.shape).astype(np.float32)
     on = np.isfinite(t_box) & (t_box <= np.minimum(t_wall, t_top))
-    m = measure(RGBDImage(np.full((480, 640, 3), 128, np.uint8), depth, K, T), _box(on))
+    return RGBDImage(np.full((480, 640, 3), 128, np.uint8), depth, K, T), on
+
+
+def test_a_box_standing_against_the_wall_behind_a_counter_is_measured_over_the_counter_only() -> None:
+    """A 20 cm tall box 1 cm in front of the wall at a counter's back: its side face runs into the
+    wall without a depth jump, so what stands above the counter reaches past the region looked at;
+    only what stands over the counter (nearer than its far edge) is the box."""
+    image, on = _box_at_wall()
+    m = measure(image, _box(on))
     assert m is not None
     assert m.height == pytest.approx(0.20, abs=0.01)
     assert m.length < 0.17  # the box's own faces, not the wall beside it
@@ -191,3 +198,20 @@ def test_a_spoon_filling_its_box_is_measured_from_the_floor_it_lies_on() -> None
     inner = (x0 + 0.1 * (x1 - x0), y0 + 0.1 * (y1 - y0), x1 - 0.1 * (x1 - x0), y1 - 0.1 * (y1 - y0))
     m = measure(image, inner)  # with the median of the floor's 2 cm as the support: no measurement
     assert m is not None and m.height == pytest.approx(0.006, abs=0.003)
+
+
+def test_a_standing_class_boxed_on_a_bare_surface_is_dropped() -> None:
+    """The sink's white counter top shows a specular highlight the network took for a milk carton:
+    the depth there is one plane running on past the box, so nothing stands there. A box standing
+    against a wall (flat face, no jump into the wall at its side) is still a thing."""
+    floor, _ = _scene("fork", 0.3, seed=2)  # the basin floor; the fork in the image's middle
+    bare = (40.0, 330.0, 90.0, 400.0)
+    assert bare_surface(floor, bare)
+    image, on = _box_at_wall()
+    assert not bare_surface(image, _box(on))
+    maps = np.zeros((len(NAMES) + 4, 60, 80), np.float32)
+    cy, cx = int((bare[1] + bare[3]) / 2 / 8), int((bare[0] + bare[2]) / 2 / 8)
+    maps[3, cy, cx] = 0.4  # "crisps" on the bare floor
+    maps[4, cy, cx], maps[5, cy, cx] = math.log(50 / 8), math.log(70 / 8)
+    assert decode_centernet(maps, NAMES, 4, 0.2, scale=(2.0, 2.0))
+    assert decode_checked(maps, NAMES, SIZES, floor, 4, 0.2, scale=(2.0, 2.0)) == []

@@ -20,7 +20,7 @@ import yaml
 
 from engine.errors import NotAvailable
 from robots.hal import RGBDImage
-from skills.perception.detectors.sizecheck import FLAT, likelihood, measure, reweigh, usable
+from skills.perception.detectors.sizecheck import FLAT, bare_surface, likelihood, measure, reweigh, usable
 from skills.perception.models import Detection
 
 
@@ -78,6 +78,8 @@ def decode_checked(maps: np.ndarray, names: list[str], sizes: np.ndarray, image:
             if m is not None:
                 likes = np.array([likelihood(m, tuple(g), profiles[j] if profiles else None) for j, g in enumerate(sizes)])
                 post = reweigh(v, likes, siblings)
+            elif sizes[k][2] > FLAT and bare_surface(image, box):
+                continue  # a highlight on a bare counter top or wall: nothing stands there
         if post is None:
             if s >= score_threshold:
                 found.append((int(k), float(s), box))

@@ -184,6 +184,47 @@ def _measure(image: RGBDImage, box: tuple[float, float, float, float], margin: f
     return Measurement(height, length, width, tight, int(comp.sum()), profile), cut
 
 
+def bare_surface(image: RGBDImage, box: tuple[float, float, float, float], max_points: int = 1500) -> bool:
+    """True when the box shows no thing, only a bare surface: the depth of its middle is one plane
+    (a counter top, a wall), and that plane runs on past a side of the box without a depth jump.
+
+    The sink's white counter top beside its basin carries a bright specular highlight the network
+    takes for a milk carton (scores 0.3-0.4, about ten times in 200 frames), and the measurement,
+    finding nothing standing above the support, says nothing. A thing standing there ends in a
+    depth jump at its sides (a sponge's flat top drops 4 cm to the table), and a bottle is curved;
+    only the surface itself is flat and goes on. Asked only of standing classes (a postcard is
+    part of the table's plane to the depth camera)."""
+    depth, K, T = image.depth, image.intrinsics, image.pose
+    H, W = depth.shape
+    x0, y0, x1, y1 = box
+    bw, bh = x1 - x0, y1 - y0
+    v0, v1 = int(max(0, y0 + 0.25 * bh)), int(min(H, y1 - 0.25 * bh))
+    if bw < 6 or v1 - v0 < 3:
+        return False
+    step = max(1, math.ceil(math.sqrt(1.6 * bw * (v1 - v0) / max_points)))
+
+    def points(u0: float, u1: float) -> np.ndarray:
+        a, b = int(max(0, u0)), int(min(W, u1))
+        if b - a < 2:
+            return np.zeros((0, 3))
+        z = depth[v0:v1:step, a:b:step]
+        vs, us = np.mgrid[v0:v1:step, a:b:step]
+        ok = np.isfinite(z) & (z > 0)
+        zz = z[ok]
+        q = np.stack([(us[ok] - K.cx) / K.fx * zz, (vs[ok] - K.cy) / K.fy * zz, zz], 1)
+        return q @ T[:3, :3].T + T[:3, 3]
+
+    inner = points(x0 + 0.2 * bw, x1 - 0.2 * bw)
+    if len(inner) < 20:
+        return False
+    c = inner.mean(0)
+    n = np.linalg.svd(inner - c, full_matrices=False)[2][2]
+    if float(np.median(np.abs((inner - c) @ n))) > 0.004:
+        return False  # not a plane: something with a shape of its own
+    sides = [q for q in (points(x0 - 0.3 * bw, x0 - 0.05 * bw), points(x1 + 0.05 * bw, x1 + 0.3 * bw)) if len(q) >= 10]
+    return any(float(np.mean(np.abs((q - c) @ n) < 0.015)) > 0.8 for q in sides)
+
+
 def _far_edge(side: np.ndarray, ahead: np.ndarray, slot: float = 0.02) -> tuple[np.ndarray, np.ndarray]:
     """The support's far edge across the view, as the vertices ``(side, ahead)`` (camera-heading
     coordinates, m) of the upper hull of the farthest support point in each 2 cm slot: a straight back

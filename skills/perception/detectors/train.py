@@ -9,8 +9,8 @@ peaks. Random 160 x 192 crops of the images shrunk to 320 x 240 (half of them zo
 keep a step cheap (the net is fully convolutional, so it runs on whole frames afterwards); an object
 the crop cuts mostly away is ignored (no positive, no background loss over it) rather than taught
 as background, which made large boxes (cereal) the ones least often found; AdamW with a cosine learning rate, for a
-wall-clock budget (``--minutes``) rather than a number of epochs, since the machine's speed is what
-is fixed. The run is deterministic for a seed on one thread count.
+wall-clock budget (``--minutes``) or a CPU-time one (``--cpu-minutes``) rather than a number of
+epochs, since the machine's speed is what is fixed. The run is deterministic for a seed on one thread count.
 """
 
 from __future__ import annotations
@@ -139,14 +139,20 @@ def _crop(sample: Sample, rng: np.random.Generator) -> tuple[np.ndarray, np.ndar
             np.array(ignore, np.float32).reshape(-1, 4))
 
 
-def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr: float = 2e-3, width: int = 24,
+def train(data_yaml: Path | list[Path], out: Path, minutes: float = 14.0, batch: int = 12, lr: float = 2e-3, width: int = 24,
           seed: int = 0, threads: int | None = None, progress: Callable[[dict], None] | None = None,
-          init: Path | None = None, focus: list[str] | None = None) -> dict:
-    """Train for ``minutes`` of wall clock, export ``out`` (.onnx) and a ``.yaml`` of names beside it.
+          init: Path | None = None, focus: list[str] | None = None, cpu_minutes: float | None = None,
+          checkpoint_minutes: float = 5.0) -> dict:
+    """Train for ``minutes`` of wall clock (or ``cpu_minutes`` of this process's CPU time, all its
+    threads together), export ``out`` (.onnx) and a ``.yaml`` of names beside it.
 
-    The PyTorch weights go beside it too (``.pt``, not needed at run time): ``init=`` that file to
-    go on training a model instead of starting afresh. ``focus`` names classes whose images are
-    drawn three times as often (hard-example emphasis for a fine-tune).
+    CPU time is the budget that means the same on a shared machine: "2 cores for 30 minutes" is 60
+    CPU-minutes whether the run had the cores to itself or a tenth of one. The PyTorch weights go
+    beside the model too (``.pt``, not needed at run time), written every ``checkpoint_minutes`` of
+    wall clock as well, so a run killed halfway is not lost: ``init=`` that file to go on training
+    a model instead of starting afresh. Several data sets (``data_yaml`` a list, one class list) are
+    drawn from as one. ``focus`` names classes whose images are drawn three times as often
+    (hard-example emphasis for a fine-tune).
     """
     try:
         import torch
@@ -158,9 +164,15 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
         torch.set_num_threads(threads)
     torch.manual_seed(seed)
     rng = np.random.default_rng(seed)
-    names, samples = read_yolo(data_yaml, "train")
+    yamls = [Path(d) for d in data_yaml] if isinstance(data_yaml, (list, tuple)) else [Path(data_yaml)]
+    names, samples = read_yolo(yamls[0], "train")
+    for extra in yamls[1:]:
+        more_names, more = read_yolo(extra, "train")
+        if more_names != names:
+            raise HomebotError(f"{extra}: its classes differ from {yamls[0]}'s", hint="build both from one object library")
+        samples += more
     if not samples:
-        raise HomebotError(f"{data_yaml}: no training images", hint="build a data set with `homebot dataset build`")
+        raise HomebotError(f"{yamls[0]}: no training images", hint="build a data set with `homebot dataset build`")
     n_classes = len(names)
     unknown = sorted(set(focus or ()) - set(names))
     if unknown:
@@ -175,13 +187,18 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
         model.load_state_dict(torch.load(str(init), map_location="cpu"))
     opt = torch.optim.AdamW(model.parameters(), lr=lr, weight_decay=1e-4)
     oh, ow = CROP[0] // STRIDE, CROP[1] // STRIDE
-    budget = minutes * 60.0
-    start = time.monotonic()
+    budget = (cpu_minutes if cpu_minutes else minutes) * 60.0
+    clock = time.process_time if cpu_minutes else time.monotonic
+    start, wall0 = clock(), time.monotonic()
+    last_save = wall0
     step, seen, ema = 0, 0, None
     while True:
-        elapsed = time.monotonic() - start
+        elapsed = clock() - start
         if elapsed >= budget:
             break
+        if time.monotonic() - last_save >= checkpoint_minutes * 60.0:
+            torch.save(model.state_dict(), str(Path(out).with_suffix(".pt")))
+            last_save = time.monotonic()
         frac = elapsed / budget
         for g in opt.param_groups:  # warm-up then cosine, on the clock
             g["lr"] = lr * min(1.0, (step + 1) / 50) * (0.5 * (1 + math.cos(math.pi * frac)) * 0.97 + 0.03)
@@ -211,13 +228,14 @@ def train(data_yaml: Path, out: Path, minutes: float = 14.0, batch: int = 12, lr
         seen += batch
         ema = loss.item() if ema is None else 0.95 * ema + 0.05 * loss.item()
         if progress:
-            progress({"step": step, "elapsed": time.monotonic() - start, "budget": budget, "loss": ema, **parts})
-    seconds = time.monotonic() - start
+            progress({"step": step, "elapsed": clock() - start, "budget": budget, "loss": ema, **parts})
+    seconds = time.monotonic() - wall0
+    cpu = clock() - start if cpu_minutes else None
     torch.save(model.state_dict(), str(Path(out).with_suffix(".pt")))
-    meta = yaml.safe_load(Path(data_yaml).read_text())
+    meta = yaml.safe_load(yamls[0].read_text())
     export(model, out, names, sizes=meta.get("sizes"), siblings=meta.get("siblings"), profiles=meta.get("profiles"))
-    return {"steps": step, "crops": seen, "seconds": seconds, "loss": ema, "classes": n_classes, "images": len(samples),
-            "bytes": Path(out).stat().st_size}
+    return {"steps": step, "crops": seen, "seconds": seconds, "cpu_seconds": cpu, "loss": ema, "classes": n_classes,
+            "images": len(samples), "bytes": Path(out).stat().st_size}
 
 
 def _loss(torch, y, n_classes, heat, ind, size, off, mask, weight=None):  # type: ignore[no-untyped-def]
