@@ -233,8 +233,10 @@ def place_episode(kind: str, robot: str, seed: int) -> dict:
         dx, dy = p[0, 3] - spec.x, p[1, 3] - spec.y
         lx, ly = c * dx - s_ * dy, s_ * dx + c * dy
         top = max(z for z in [spec.surfaces["top"].center[2]]) if hasattr(spec, "surfaces") else 0.75
-        on = abs(lx) < 0.25 and abs(ly) < 0.4 and abs(p[2, 3] - top) < 0.2 and p[2, 3] > top and not _held(b, sc.object)
-        res = {"outcome": out, "success": bool(on), "time": t1 + t2, "reason": "" if on else (logs2[-1] if logs2 else "not on the table")}
+        on = abs(lx) < 0.25 and abs(ly) < 0.4 and abs(p[2, 3] - top) < 0.2 and p[2, 3] > top and not _held(b, sc.object) \
+            and not b.oracle.in_hand(sc.object)  # a big carton still held over the top is no place
+        ok = on and out == "succeeded"  # on the table by truth, and the skill knew it
+        res = {"outcome": out, "success": bool(ok), "time": t1 + t2, "reason": "" if ok else (logs2[-1] if logs2 else "not on the table")}
         if VERBOSE:
             res["log"] = logs + logs2
         return res

@@ -143,10 +143,11 @@ def arm_clears_edge(body: Body, grip: Grip, base: Pose2D, surface: Surface | Non
 
 
 def plan_approach(body: Body, grip: Grip, yaw: float, surface: Surface | None,
-                  obstacles: np.ndarray | None = None) -> Pose2D | None:
+                  obstacles: np.ndarray | None = None, clearance: float | None = None) -> Pose2D | None:
     """The base pose for ``grip`` facing ``yaw`` (module docstring); the *starting* pose of a
     straight-arm grasp, whose base then advances ``grip.base_advance``. With ``obstacles`` (map
-    xy, the lidar's hits) only poses whose footprint holds none of them."""
+    xy, the lidar's hits) only poses whose footprint holds none of them. ``clearance``: the base
+    centre's least distance to the edge (default the motion parameters' ``base_clearance``)."""
     radius = float(body.desc.footprint_radius) + FOOTPRINT_MARGIN
     fwd = np.array([math.cos(yaw), math.sin(yaw)])
     left = np.array([-fwd[1], fwd[0]])
@@ -160,7 +161,7 @@ def plan_approach(body: Body, grip: Grip, yaw: float, surface: Surface | None,
         xy = tip - s * fwd - off * left
         final = Pose2D(float(xy[0]), float(xy[1]), yaw)
         clear = float((edge - xy) @ normal) if edge is not None else float(s)
-        if clear < body.p.base_clearance:
+        if clear < (body.p.base_clearance if clearance is None else clearance):
             continue
         if not footprint_clear(xy - grip.base_advance * fwd, obstacles, radius):
             continue

@@ -31,7 +31,6 @@ from skills.manipulation.approach import (
     grip_and_base,
     plan_approach,
     reachable_from,
-    variants,
 )
 from skills.manipulation.body import Body
 from skills.manipulation.grasp import execute, release, retreat, stow
@@ -216,7 +215,7 @@ class Place(ManipulationSkill):
         import numpy as np
 
         from skills.manipulation.body import to_map
-        from skills.manipulation.place import free_spot, front_point
+        from skills.manipulation.place import free_spot, front_point, near_edge
         from skills.manipulation.sensing import aim
 
         body = self.body()
@@ -243,54 +242,63 @@ class Place(ManipulationSkill):
         surf = self.read("surface")
         b = body.base_pose()
         centre = np.array(surf.centre, float) + np.array([0, 0, 0.0]) if surf is not None else front_point(b)
+        from skills.manipulation.place import line_in, place_plans
+
+        motion = held["motion"]
+        if self.params.access == "top" and motion not in ("high_vertical", "low_vertical", "suction"):
+            motion = "high_vertical"
+        plans: list = []
         if self.params.at is not None:
             spot = np.array(self.params.at, float)
+            plans = place_plans(body, [spot], held, motion, surf, square=False)
         else:
             # a wrist camera (no head) sees the held object a hand's length ahead, in the same part
             # of every image, hiding the support behind it: views aimed beside the first (left,
             # right) see there past it, and the object's own points are dropped (a ball around the
-            # finger tips). A further view only when the ones so far show no free spot (turning the
-            # wrist half a turn about the optical axis instead shook a 0.5 kg box loose)
+            # finger tips). A further view only when the ones so far show no free spot the arm
+            # reaches (turning the wrist half a turn about the optical axis instead shook a 0.5 kg box
+            # loose; a carton of juice held from the side hides all but strips 10 cm wide)
             images, balls = [], []
             look = centre if surf is not None else front_point(b, 0.8, 0.7 if not robot.has("head") else 0.5)
             side = np.array([-math.sin(b.yaw), math.cos(b.yaw), 0.0])
             found = None
-            for off in ((0.0,) if robot.has("head") else (0.0, 0.25, -0.25)):
+            for off in ((0.0,) if robot.has("head") else (0.0, 0.25, -0.25, 0.12, -0.12, 0.37, -0.37)):
                 await aim(self, look + off * side, body)
                 await self.sleep(0.2)
                 images.append(robot.camera.capture())
                 balls.append((to_map(body.base_pose(), body.tip()), float(held["height"] + held["footprint"] / 2 + 0.04)))
-                found = free_spot(images, centre if surf is not None else front_point(b, 0.8, 0.7), held["footprint"],
-                                  np.array([b.x, b.y]), height=surf.height if surf is not None else None, exclude=balls)
-                if found is not None:
+                spots: list[np.ndarray] = []
+                f = free_spot(images, centre if surf is not None else front_point(b, 0.8, 0.7), held["footprint"],
+                              np.array([b.x, b.y]), height=surf.height if surf is not None else None, exclude=balls,
+                              spots_out=spots)
+                if f is None:
+                    continue
+                found, here = f, surf
+                if surf is None:  # the edge the base keeps clear of, square to the robot's heading at the look
+                    edge = near_edge(images, front_point(b, 0.8, 0.7), float(f[0][2]), np.array([b.x, b.y]), b.yaw, exclude=balls)
+                    if edge is not None:
+                        here = Surface(kind="table", height=float(f[0][2]), centre=[float(v) for v in f[0]],
+                                       approach_yaw=float(b.yaw), edge_point=[float(v) for v in edge])
+                new = place_plans(body, spots, held, motion, here, square=here is not surf)
+                if new and (not plans or new[0].slack >= plans[0].slack):
+                    plans = new
+                if plans and plans[0].slack > 0.0:  # more views (the wrist turning) shake a heavy thing loose
                     break
             if found is None:
                 return self.fail("no_free_spot", "no free spot on the support in view")
             if not suction and body.gap() < body.p.min_gap:
                 return self.fail("not_holding", "the object slipped out of the hand while the camera looked for a spot")
-            spot, _ = found
-        from skills.perception.models import ObjectPose
-
-        motion = held["motion"]
-        if self.params.access == "top" and motion not in ("high_vertical", "low_vertical", "suction"):
-            motion = "high_vertical"
-        ghost = ObjectPose(label="spot", position=[float(spot[0]), float(spot[1]), float(spot[2] + held["height"] / 2)],
-                           extent=[held["footprint"], held["footprint"], held["height"]], support_height=float(spot[2]))
-        yaw = approach_yaw(body, ghost, None)
-        grip = grip_for(motion, ghost, yaw, body.p)
-        grip.tip[2] = spot[2] + held["tip_above_bottom"] + 0.015
+            spot = found[0]
         goal = None
-        for g in variants(grip, yaw):  # from above: a lower start over the spot where the reach ends
-            if not np.allclose(g.R, grip.R):
-                continue  # never pitched: the held thing would come down tilted
-            goal = plan_approach(body, g, yaw, surf)
-            if goal is not None:
-                grip = g
-                break
+        if plans:
+            spot, ghost, grip, goal = plans[0].spot, plans[0].ghost, plans[0].grip, plans[0].base
         if goal is None:
             return self.fail("not_reachable", f"no base pose reaches the spot {np.round(spot, 2).tolist()}")
         if await body.base_to(goal) != "done":
             return self.fail("not_reachable", "the base did not reach the place pose")
+        if not (reachable_from(body, grip, body.base_pose()) and line_in(body, grip, body.base_pose())):
+            # stopped within its 1 cm of a narrow reach's goal, outside it: the last bit by odometry
+            await body.base_odom_path([goal], timeout=6.0, tol=0.004)
         if not suction and body.gap() < body.p.min_gap:
             return self.fail("not_holding", "the object slipped out of the hand on the way to the spot")
         self.ctx.log(f"place: {motion} release at {[round(float(v), 3) for v in spot]}")

@@ -53,7 +53,9 @@ def test_a_light_thing_held_from_above_reads_sideways_and_is_still_held() -> Non
 
 # -- the free spot, seen past the held object -------------------------------------------------
 
-K = CameraIntrinsics(fx=300.0, fy=300.0, cx=80.0, cy=60.0, width=160, height=120)
+K = CameraIntrinsics(fx=300.0, fy=300.0, cx=160.0, cy=120.0, width=320, height=240)
+"""0.53 x 0.40 m of table top from 0.5 m: beyond a view's border nothing is support, so a disc
+for a 7 cm thing must fit inside it."""
 
 
 def _looking_down(height: float = 0.5) -> np.ndarray:
@@ -83,6 +85,19 @@ def test_free_spot_ignores_the_held_object_in_view() -> None:
     assert abs(spot[2] - 0.75) < 1e-6
     if blocked is not None:  # what it hides is unknown, never free: a spot outside its shadow
         assert math.hypot(*(blocked[0][:2] - centre[:2])) > 0.05
+
+
+def test_a_free_spot_lies_inside_what_was_seen() -> None:
+    # beyond the view's border nothing was seen: a spot on it (cv2's default border let the
+    # erosion pass there) was 1.6 cm past a table's edge and the soap fell off (MSR-1 seed 287)
+    centre, robot_xy = np.array([1.0, 0.0, 0.75]), np.array([0.2, 0.0])
+    found: list[np.ndarray] = []
+    spot, _ = free_spot(_table_view(False), centre, 0.07, robot_xy, spots_out=found)
+    half = np.array([K.width / 2, K.height / 2]) / K.fx * 0.5  # the view's half size on the table
+    r = 0.07 / 2 + 0.03
+    assert found and np.allclose(found[0], spot)
+    for p in found:
+        assert np.all(np.abs(p[:2] - np.array([1.0, 0.0])) <= half - r + 0.011)
 
 
 def test_free_spot_merges_several_views() -> None:
