@@ -70,7 +70,11 @@ states:
   into_place:
     skill: check
     params: {condition: "$to != null"}
-    transitions: {succeeded: step_in, failed: arrived}
+    transitions: {succeeded: step_in, failed: close_in}
+  close_in:                          # no place named: up to them, into the room they walked into (the
+    skill: go_to_person              # robot stopped 1.8 m behind Jamie, in the doorway's other room: eval seed 471)
+    params: {gap: 0.6}
+    transitions: {else: arrived}
   step_in:                           # into the room (or to the place) the person walked to
     skill: navigate
     params: {to: $to}
