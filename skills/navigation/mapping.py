@@ -95,9 +95,24 @@ class LogOddsMapper:
         np.clip(flat, -self.clamp, self.clamp, out=flat)
         self.scans += 1
 
-    def surface_points(self, threshold: float = 1.0) -> np.ndarray:
-        """The mean measured end point of every occupied cell (N x 2, metres): scan matching's target."""
-        sel = (self.logodds > threshold) & (self.hit_count > 0)
+    def surface_points(self, threshold: float = 1.0, free_side: bool = False) -> np.ndarray:
+        """The mean measured end point of every occupied cell (N x 2, metres): scan matching's target.
+
+        ``free_side``: also every cell beside an occupied one (8-neighbourhood) that holds hits of
+        its own (two or more), whatever its log-odds. A surface's noisy end points fall on both
+        sides of it; the cell behind it keeps its long hits and stays occupied (no beam crosses
+        it), but the cell on its free side, which the beams that overshoot cross, often ends up
+        free, and its short hits are dropped. The occupied cells alone then put the surfaces
+        behind where they were measured (up to half the range noise, ~1 cm on cell boundaries),
+        and a scan matched to them pulls the pose toward the faces it sees most of: the survey's
+        SLAM drifted 0.8 cm in one turn on the spot and 1-2 cm in four legs, and its 1 cm layer
+        (``homebot map survey``) carried that offset into every localisation estimate."""
+        occ = (self.logodds > threshold) & (self.hit_count > 0)
+        sel = occ
+        if free_side:
+            from scipy import ndimage
+
+            sel = occ | ((self.hit_count >= 2) & ndimage.binary_dilation(occ, structure=np.ones((3, 3), bool)))
         n = self.hit_count[sel][:, None].astype(np.float64)
         return self.hit_sum[sel] / n
 
@@ -216,6 +231,15 @@ def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float =
     noisy hits between the two cells, and each cell's own mean sits half the noise's spread
     (about 1 cm for the UST-20LX) off the surface, on its side; the block straddles the
     boundary and its mean does not.
+
+    The block's mean is over every cell of the block that holds hits, occupied or not: the cell
+    on the surface's free side gets the hits that fell short (noise toward the robot), but the
+    beams that overshoot the surface cross it, so it ends up free in the log-odds grid, while
+    the cell behind the surface, which no beam crosses, keeps its long hits and stays occupied.
+    A mean over the occupied cells only therefore put surfaces behind where they were measured
+    (up to ~1 cm where they lie on cell boundaries, as the apartment's walls do). The same
+    selection in the survey SLAM's scan-matching target was the larger part of the old layer's
+    offset (:meth:`LogOddsMapper.surface_points`).
     """
     import cv2
 
@@ -231,10 +255,11 @@ def surface_grid(mapper: LogOddsMapper, grid: OccupancyGrid, resolution: float =
     from scipy import ndimage
 
     win = 2 * max(0, int(pool)) + 1
-    # block sums over the occupied cells (box filter x window area = sum over the window)
-    cnt = ndimage.uniform_filter(np.where(occ, counts, 0).astype(np.float64), win, mode="constant") * win * win
-    sx = ndimage.uniform_filter(np.where(occ, sums[..., 0], 0.0), win, mode="constant") * win * win
-    sy = ndimage.uniform_filter(np.where(occ, sums[..., 1], 0.0), win, mode="constant") * win * win
+    # block sums over every cell with hits (box filter x window area = sum over the window): the
+    # free-side cell's short hits belong to the surface as much as the occupied cell's long ones
+    cnt = ndimage.uniform_filter(counts.astype(np.float64), win, mode="constant") * win * win
+    sx = ndimage.uniform_filter(sums[..., 0].astype(np.float64), win, mode="constant") * win * win
+    sy = ndimage.uniform_filter(sums[..., 1].astype(np.float64), win, mode="constant") * win * win
     mean = np.zeros((h, w, 2))
     mean[occ, 0] = sx[occ] / cnt[occ]
     mean[occ, 1] = sy[occ] / cnt[occ]

@@ -63,8 +63,11 @@ class IcpSlam:
 
     def __init__(self, robot, mapper: LogOddsMapper, initial: tuple[float, float, float],  # type: ignore[no-untyped-def]
                  sensor_offset: tuple[float, float, float], beam_step: int = 2, rebuild_every: int = 5,
-                 use_imu: bool = True, scan_matching: bool = True) -> None:
+                 use_imu: bool = True, scan_matching: bool = True, target_free_side: bool = False) -> None:
+        """``target_free_side``: match against the surfaces' free-side hit cells too
+        (:meth:`LogOddsMapper.surface_points`), as the survey does."""
         self.robot, self.mapper = robot, mapper
+        self.target_free_side = target_free_side
         self.pose = tuple(float(v) for v in initial)
         self.offset = sensor_offset
         self.beam_step, self.rebuild_every = beam_step, rebuild_every
@@ -121,7 +124,7 @@ class IcpSlam:
         if not self.scan_matching:
             pass
         elif self._target is None or self._since_rebuild >= self.rebuild_every:
-            self._target = MapTarget(self.mapper.surface_points())
+            self._target = MapTarget(self.mapper.surface_points(free_side=self.target_free_side))
             self._since_rebuild = 0
         self._since_rebuild += 1
         self.stats.scans += 1

@@ -61,7 +61,10 @@ def survey(backend, grid: OccupancyGrid, route: Sequence[str], start: tuple[floa
     x0 = ox + res * math.floor((start[0] - ox) / res) - n * res
     y0 = oy + res * math.floor((start[1] - oy) / res) - n * res
     mapper = LogOddsMapper(x0, y0, x0 + 2 * n * res, y0 + 2 * n * res, res)
-    slam = IcpSlam(robot, mapper, start, _lidar_mount(robot))
+    # the target keeps the hits on each surface's free side: without them the SLAM's surfaces sit
+    # behind the measured ones and its pose drifts toward the faces it sees most (1-2 cm in the
+    # apartment's office, all of it in the layer; LogOddsMapper.surface_points)
+    slam = IcpSlam(robot, mapper, start, _lidar_mount(robot), target_free_side=True)
 
     def sense() -> None:
         x, y, _ = slam.update(robot.lidar.scan())
