@@ -124,3 +124,31 @@ def test_the_shipped_layer_is_closed_at_the_front_door_so_a_kidnapping_reads_inc
     lost = LocaliserConfig().lost_consistency
     for wrong in [(3.88, 0.62, -0.27), (3.88, 0.62, -0.40), (3.95, 0.62, -0.45)]:  # 4.4 m south
         assert mcl.consistency(ranges, angles, (0.1675, 0.0, 0.0), wrong) < lost, wrong
+
+
+def test_scan_matching_target_keeps_the_free_side_hits_of_walls_on_cell_boundaries():
+    """Walls exactly on 5 cm cell boundaries, scanned sparsely (60 beams, 40 scans): a wall's
+    short noisy hits land in the cell on its free side, which the overshooting beams cross and
+    often clear, so the log-odds-occupied cells alone hold mostly its long hits and put it
+    behind where it was measured. That is what made the survey's SLAM drift (and its 1 cm layer
+    sit 1.5 cm off); the target with the free side's hit cells (``free_side``, the survey's) is
+    back on the wall."""
+    room = (-1.5, -1.0, 1.5, 1.0)
+    rng = np.random.default_rng(0)
+    m = LogOddsMapper(-2, -2, 2, 2, 0.05)
+    for k in range(40):
+        px, py, yaw = -0.8 + 0.04 * k, -0.3 + 0.015 * k, 0.3 * k
+        ang = np.linspace(-math.pi, math.pi, 60, endpoint=False)
+        c, s = np.cos(ang + yaw), np.sin(ang + yaw)
+        with np.errstate(divide="ignore"):
+            r = np.minimum(np.abs(np.where(c > 0, (room[2] - px) / c, (room[0] - px) / c)),
+                           np.abs(np.where(s > 0, (room[3] - py) / s, (room[1] - py) / s)))
+        m.integrate(r + rng.normal(0, 0.013, r.size), ang, (px, py, yaw))
+
+    def behind(p: np.ndarray) -> tuple[float, float]:
+        north = (np.abs(p[:, 1] - 1.0) < 0.06) & (np.abs(p[:, 0]) < 1.3)
+        east = (np.abs(p[:, 0] - 1.5) < 0.06) & (np.abs(p[:, 1]) < 0.8)
+        return float(p[north, 1].mean() - 1.0), float(p[east, 0].mean() - 1.5)
+
+    assert min(behind(m.surface_points())) > 0.0015  # 2.4 / 2.0 mm behind, on average over the wall
+    assert max(abs(v) for v in behind(m.surface_points(free_side=True))) < 0.0008
