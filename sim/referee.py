@@ -20,6 +20,7 @@ from __future__ import annotations
 import math
 import random
 import re
+import shutil
 from copy import deepcopy
 from pathlib import Path
 from typing import Any
@@ -73,6 +74,15 @@ class Stage:
     def write(self, folder: Path) -> Path:
         path = folder / f"{self.source.stem}.yaml"  # same stem: the world's map is found by it
         path.write_text(yaml.safe_dump(self.data, sort_keys=False))
+        # the robot's perception reads its object library (shapes, sizes, masses, categories) from
+        # objects/library.yaml beside the world file, as a team keeps it beside its arena: without
+        # it every object was seen with no category and no model (find 'drinks' saw three drinks
+        # and matched none; 'the heaviest' had no masses: eval seeds 472, 475)
+        lib = folder / "objects" / "library.yaml"
+        src = self.data.get("object_library")
+        if src and Path(src).is_file() and not lib.exists():
+            lib.parent.mkdir(parents=True, exist_ok=True)
+            shutil.copyfile(src, lib)
         return path
 
 

@@ -240,3 +240,14 @@ def test_a_person_guided_to_a_place_counts_by_its_approach_pose() -> None:
         truth = SimpleNamespace(d=d, person=lambda n, w=where: w, robot=lambda: (3.91, 1.2))
         (check,) = judge(truth, [Task(kind="guide", args={"person": "Jamie", "to": "coat rack"})], {}, ["succeeded"])
         assert check["ok"] is ok, check
+
+
+def test_the_staged_world_keeps_the_object_library_beside_it(tmp_path) -> None:  # type: ignore[no-untyped-def]
+    """Perception reads objects/library.yaml beside the world file: the staged copy in a temporary
+    folder had none, so every object was seen with no category, model or mass (eval seeds 472, 475:
+    'the three lightest drinks on the side table' saw water, iced tea and cola and matched no drink)."""
+    from skills.perception.library import load_library
+
+    st = stage(WORLD, tasks_of("Tell me which are the three lightest drinks on the side table"), seed=475)
+    lib = load_library(st.write(tmp_path))
+    assert lib["cola"].category == "drinks" and lib["cola"].mass > 0
