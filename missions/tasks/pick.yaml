@@ -64,10 +64,11 @@ states:
     params: {to: $door}
     transitions: {else: grasp_inside}
   grasp_inside:                      # from the side, under the shelf above (from above, a can in the
-    skill: pick                      # refrigerator slipped out of a hand that met its top: eval seed 5)
+    skill: pick                      # refrigerator slipped out of a hand that met its top: eval seed 5;
+                                     # the side grasp's base pose there collided: then any grasp)
     params: {access: side}
     remap: {object: it}
-    transitions: {succeeded: close_after, else: report}
+    transitions: {succeeded: close_after, not_reachable: grasp_again, else: report}
   reapproach:                        # recovery: drive to a better pose, grasp once more
     skill: approach
     remap: {object: it}
