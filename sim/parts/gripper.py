@@ -23,8 +23,7 @@ from sim.parts.joints import _min_jerk
 
 
 LOCK_SQUEEZE = 0.02
-"""How far past the angle where the hold engaged the fingers are still driven (HSR: rad; the
-MSR-1's command units: 1.7 mm)."""
+"""How far past the angle where the hold engaged the HSR's fingers are still driven (rad)."""
 
 
 LOSS_GRACE = 0.1
@@ -63,7 +62,7 @@ class SimGripper:
         self.hold: tuple[int, int] | None = None  # (object body, constraint id)
         self.lock: float | None = None
         self.lost_since: float | None = None
-        """While a hold lasts, the finger angle the fingers are driven no further than."""
+        """While a hold lasts, the finger angle the fingers are driven no further than (HSR)."""
         self.touch_lost: float | None = None
         """When the hold's object was last first missed between the fingers (the hold lasts HOLD_GRACE)."""
         self.empty_check = False
@@ -227,12 +226,12 @@ class SimGripper:
         if obj is not None and self.hold is None and self.closing and self._can_carry(obj):
             self.hold = (obj, self.r.attach(self.palm, obj))
             self.lost_since = None
-            # a real hand's fingers stop where the object stops them and press with the
-            # effort; PyBullet's soft multibody contacts let the HSR's light pads sink on into a
-            # chocolate bar (3 mm a step, under 5 N) until it squirted out, and the MSR-1's into a
-            # juice carton (9.4 cm to 3.1 cm over a minute's carrying, then it dropped): driven no
-            # further than a little past where the squeeze began
-            self.lock = self._squeeze_angle()
+            if self.model.kind == "hsr_hand":
+                # a real hand's fingers stop where the object stops them and press with the
+                # effort; PyBullet's soft multibody contacts let the HSR's light pads sink on
+                # into a chocolate bar (3 mm a step, under 5 N) until it squirted out: driven no
+                # further than a little past where the squeeze began
+                self.lock = self._squeeze_angle()
         if self.handle is not None and not self.handle.done and t >= self.t0 + self.T:
             if self.closing and obj is not None:
                 self.handle.succeed()
