@@ -48,12 +48,18 @@ What it prints:
   its rise is the slowdown beside the worker). On an idle 2-core machine the worker has a core to
   itself and these two shares are the wall overhead; on a loaded one the worker's CPU competes
   with the mission and the wall overhead tends towards the total CPU overhead.
+* ``--probe ROUNDS`` prints only: the backend's step (robot at rest) in thread CPU with a forked
+  child idle, and how much slower beside it spinning in Python (no memory traffic), streaming
+  64 MB of memory, and rendering + noise + encoding like the worker. On an idle machine a
+  slowdown beside the spinning child means the two CPUs are not independent (a shared physical
+  core): the worker's CPU then slows the run wherever the scheduler puts it.
 * Last line: each mission's wall and CPU overhead. Exit status 1 if any recorded run changed
   what the robot did.
 
   homebot bench recording_cost --seeds 0-1 --repeats 2        # the figures reported for issue 12
   homebot bench recording_cost --seeds 0-1 --repeats 2 --missions tour2   # only the longer mission (about 3 min idle)
   homebot bench recording_cost --seeds 0-0 --repeats 2 --missions tour2 --pin   # run and worker on separate CPUs
+  homebot bench recording_cost --probe 15     # does a busy second CPU slow this one? (about 30 s)
   homebot bench recording_cost --seeds 0-1
   homebot bench recording_cost --seeds 0-0 --repeats 3 --missions smoke
   homebot bench recording_cost --seeds 0-0 --missions tour2 --image-hz 2
@@ -199,6 +205,86 @@ def one(mission: Path, seed: int, mcap: Path | None, image_hz: float, image_scal
             "pose": (p.x, p.y, p.yaw), "counts": counts}
 
 
+def probe(rounds: int) -> None:
+    """``--probe``: how much the run's thread slows while another process computes on the other
+    CPU. The same work (the backend's step with the robot at rest, 20 steps a sample) is timed in
+    thread CPU while a forked child idles, spins in Python (registers only), streams through 64 MB
+    of memory, or renders, adds the noise and encodes like the render worker; the modes in a new
+    random order each round. On an idle machine a slowdown beside the *spinning* child means the
+    two CPUs share a physical core (or the host's scheduling ties them): then the render worker's
+    CPU slows the run however it is scheduled."""
+    import multiprocessing as mp
+    import random
+
+    from sim.backend import SimBackend
+
+    mode = mp.get_context("fork").Value("i", 0, lock=False)  # 0 idle, 1 spin, 2 memory, 3 render, 9 end
+    ready = mp.get_context("fork").Value("i", 0, lock=False)
+    pid = os.fork()  # before this process loads a GL driver: the child loads its own
+    if pid == 0:
+        code = 0
+        try:
+            import numpy as np
+
+            from robots.recording import encode_rgbd, scaled_intrinsics
+            from sim.sensors import render
+
+            os.environ.setdefault("LP_NUM_THREADS", "0")
+            b = SimBackend("hsr", world="apartment", seed=0, echo=None)
+            cam = b.robot.head_camera.raw
+            K, near, far = scaled_intrinsics(cam.intrinsics, 0.5), cam._mount.near, cam._mount.far
+            buf = np.zeros(64 << 20, np.uint8)
+            ready.value = 1
+            while mode.value != 9:
+                m = mode.value
+                if m == 0:
+                    time.sleep(0.001)
+                elif m == 1:
+                    x = 0
+                    for i in range(20000):
+                        x += i * i
+                elif m == 2:
+                    buf += 1
+                else:
+                    rgb, depth, _ = render(b.pc, cam.pose(), K, near, far, b.renderer)
+                    encode_rgbd(cam._rgb_noise.apply(rgb, np.random.default_rng(0)), depth)
+            b.close()
+        except BaseException:  # noqa: BLE001 - the parent sees no ready flag and says so
+            code = 1
+        finally:
+            os._exit(code)
+    try:
+        b = SimBackend("hsr", world="apartment", seed=0, echo=None)
+        deadline = time.monotonic() + 60
+        while not ready.value and time.monotonic() < deadline:
+            time.sleep(0.05)
+        if not ready.value:
+            raise SystemExit("--probe: the child process did not start")
+        for _ in range(20):
+            b.step(0.05)
+        names = {0: "idle", 1: "spinning in Python", 2: "streaming memory", 3: "rendering (the worker's loop)"}
+        got: dict[int, list[float]] = {m: [] for m in names}
+        for _ in range(rounds):
+            order = list(names)
+            random.shuffle(order)
+            for m in order:
+                mode.value = m
+                time.sleep(0.03)
+                c = time.thread_time()
+                for _ in range(20):
+                    b.step(0.05)
+                got[m].append((time.thread_time() - c) / 20)
+        b.close()
+    finally:
+        mode.value = 9
+        os.waitpid(pid, 0)
+    base = statistics.mean(got[0])
+    print(f"probe ({rounds} rounds of 20 steps per mode): the backend's step {1e3 * base:.2f} ms of thread CPU with the "
+          f"other process idle; beside it " + ", ".join(
+              f"{names[m]} {100 * (statistics.mean(got[m]) / base - 1):+.1f} %" for m in (1, 2, 3))
+          + f" (load average {os.getloadavg()[0]:.1f}: meaningful on an idle machine only)", flush=True)
+
+
 def spread(values: list[float]) -> str:
     return (f"min {100 * min(values):+.1f} %, median {100 * statistics.median(values):+.1f} %, "
             f"max {100 * max(values):+.1f} %")
@@ -282,6 +368,9 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--image-hz", type=float, default=5.0, help="camera image rate of the recording (default 5)")
     ap.add_argument("--image-scale", type=float, default=0.5,
                     help="recorded image size relative to the camera's (default 0.5, as `homebot run --mcap`)")
+    ap.add_argument("--probe", type=int, default=0, metavar="ROUNDS",
+                    help="only measure how much the run's thread slows beside a busy process on the other CPU "
+                         "(idle / spinning / streaming memory / rendering), ROUNDS rounds (e.g. 15, about 30 s)")
     ap.add_argument("--pin", action="store_true",
                     help="pin the run's thread to one CPU and the render worker to another (plain runs: the same "
                          "CPU for the run): tells a scheduler's placement from the cores' own interference")
@@ -297,7 +386,10 @@ def main(argv: list[str] | None = None) -> int:
     seeds = parse_seeds(args.seeds)
     from sim.render_worker import prefork, preload
 
-    preload()  # the imports prefork does first: `homebot run` needs them for its backend anyway
+    preload()
+    if args.probe > 0:
+        probe(args.probe)
+        return 0  # the imports prefork does first: `homebot run` needs them for its backend anyway
     t0 = time.perf_counter()
     forked = prefork()  # what `homebot run --mcap` does once, before its backend
     fork_s = time.perf_counter() - t0
