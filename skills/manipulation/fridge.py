@@ -103,10 +103,14 @@ def about_hinge(hinge: np.ndarray, pose: Pose2D, angle: float) -> Pose2D:
     return Pose2D(float(hinge[0] + c * dx - s * dy), float(hinge[1] + s * dx + c * dy), normalize_angle(pose.yaw + angle))
 
 
-def leaf_angle(image, frame: FridgeFrame) -> float | None:  # type: ignore[no-untyped-def]
+def leaf_angle(image, frame: FridgeFrame, strict: bool = False) -> float | None:  # type: ignore[no-untyped-def]
     """How far open the door is (rad), from the points about the hinge at 0.3-0.6 m radius and
     door height that lie off the closed front: the median bearing from the closed direction of
-    those about the densest bearing (the leaf's plane). None if the leaf is not in view."""
+    those about the densest bearing (the leaf's plane). None if the leaf is not in view.
+    ``strict``: :func:`leaf_angle_rings` instead (close_fridge; open_fridge's figures were measured
+    with this one)."""
+    if strict:
+        return leaf_angle_rings(image, frame)
     P = cloud(image, np.array([*frame.hinge, 0.9]), 0.9)
     P = P[(P[:, 2] > 0.4) & (P[:, 2] < 1.4)]
     v = P[:, :2] - frame.hinge
@@ -129,3 +133,55 @@ def leaf_angle(image, frame: FridgeFrame) -> float | None:  # type: ignore[no-un
     if len(near) < 20:
         return None
     return float(np.median(near))
+
+
+def leaf_angle_rings(image, frame: FridgeFrame) -> float | None:  # type: ignore[no-untyped-def]
+    """How far open the door is (rad; measured up to ~100 deg), from the points about the hinge at
+    0.3-0.56 m radius and door height that lie off the closed front: the median bearing from the closed direction of
+    the points about the bearing that holds points at the most radii (the leaf's plane). None if
+    no bearing holds points across ``LEAF_COVER`` of the radii (no leaf in view: a shut door)."""
+    P = cloud(image, np.array([*frame.hinge, 0.9]), 0.9)
+    P = P[(P[:, 2] > 0.4) & (P[:, 2] < 1.4)]
+    v = P[:, :2] - frame.hinge
+    r = np.linalg.norm(v, axis=1)
+    a0 = math.atan2(frame.along[1], frame.along[0])
+    raw = np.array([normalize_angle(math.atan2(p[1], p[0]) - a0) for p in v]) * frame.opening_sign()
+    # the inner face runs through the axis, the outer one a door thickness off it: the outer
+    # face's points bear atan(t / r) more. Which face is in view depends on where the robot stands
+    # (beside the leaf's inner side after the kitchen's sweep): both are tried
+    faces = (raw - np.arctan2(DOOR_T, np.maximum(r, 1e-3)), raw)
+    # nothing more than BEHIND_M behind the hinge along the front is a leaf open up to ~100 deg
+    # (the kitchen's wall stands 0.175 m beyond its hinge)
+    behind = v @ frame.along < -BEHIND_M
+    ring = (r > 0.3) & (r < 0.56) & ~behind
+    if int(ring.sum()) < 30:
+        return None
+    # the leaf is a plane through the axis: its points share one bearing at every radius, while
+    # a wall or a cabinet side near the hinge changes bearing with the radius (the kitchen's wall
+    # 0.18 m beyond the hinge spans 108-126 deg over these radii). Seen edge-on from beyond the
+    # free edge the leaf shows few points, and the wall's dense ones won a count of the points per
+    # bearing (a leaf at 75 read 104; the shut door, 111): the bearing whose points fill the most
+    # 2 cm rings of radius is the leaf's
+    rings = np.arange(0.30, 0.5601, 0.02)
+    best: tuple[tuple[int, int], float, np.ndarray] | None = None
+    for bearing in faces:
+        sel = ring & (bearing > math.radians(4)) & (bearing < math.radians(130))
+        b, rr = bearing[sel], r[sel]
+        for c in np.arange(math.radians(5), math.radians(130), math.radians(1)):
+            m = np.abs(b - c) < math.radians(2.5)
+            if int(m.sum()) < 20:
+                continue
+            hist, _ = np.histogram(rr[m], rings)
+            key = (int((hist >= 2).sum()), int(m.sum()))
+            if best is None or key > best[0]:
+                best = (key, float(c), b)
+    if best is None or best[0][0] < LEAF_COVER * (len(rings) - 1):
+        return None
+    _, peak, b = best
+    return float(np.median(b[np.abs(b - peak) < math.radians(2.5)]))
+
+BEHIND_M = 0.12
+"""Points this far (m) behind the hinge, along the front toward the hinge side, are not the leaf's."""
+LEAF_COVER = 0.6
+"""The share of the 2 cm rings of radius (0.3-0.56 m from the hinge) a bearing's points must
+fill to be a leaf (a wall beside the hinge fills at most a third at any one bearing)."""

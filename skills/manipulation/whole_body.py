@@ -441,10 +441,12 @@ def in_estimate(body: Body, p: np.ndarray) -> np.ndarray:
     return np.array([q[0], q[1], float(p[2])])
 
 
-async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float | None) -> float | None:  # type: ignore[no-untyped-def]
-    """The door's opening angle seen in depth (``fridge.leaf_angle``), looking where the leaf is
-    expected (``expected`` rad of signed turn about the hinge; None: straight ahead of the robot,
-    which faces the leaf after opening), then at the hinge."""
+async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float | None,  # type: ignore[no-untyped-def]
+                       strict: bool = False) -> float | None:
+    """The door's opening angle seen in depth (``fridge.leaf_angle``; ``strict``: its ring test,
+    which tells the leaf from a wall beside the hinge and a shut door from an open one), looking
+    where the leaf is expected (``expected`` rad of signed turn about the hinge; None: straight
+    ahead of the robot, which faces the leaf after opening), then at the hinge."""
     from skills.manipulation.fridge import leaf_angle
 
     b = body.base_pose()
@@ -456,7 +458,7 @@ async def look_at_leaf(sk, body: Body, frame, hinge: np.ndarray, expected: float
     for target in (first, np.array([hinge[0], hinge[1], 0.9])):
         await aim(sk, in_estimate(body, target), body)
         await sk.sleep(0.2)
-        ang = leaf_angle(body.local_image(sk.ctx.robot.camera.capture()), frame)
+        ang = leaf_angle(body.local_image(sk.ctx.robot.camera.capture()), frame, strict=strict)
         if ang is not None:
             return ang
     return None
@@ -481,6 +483,12 @@ class OpenFridge(ManipulationSkill):
     requires = ("base", "arm", "gripper", "wrist_ft", "camera")
 
     async def run(self) -> str:
+        outcome = await self._open()
+        if hasattr(self, "_body"):  # not when halted: a halted skill awaits nothing more
+            await hand_back_pose(self, self._body)
+        return outcome
+
+    async def _open(self) -> str:
         from skills.manipulation.fridge import (
             about_hinge,
             find_fridge_handle,
@@ -598,6 +606,23 @@ def local_obstacles(body: Body) -> np.ndarray | None:
         return P
     m = body.base_pose().compose(_inverse_pose(body.robot.base.pose)).matrix()
     return (np.column_stack([P, np.zeros(len(P)), np.ones(len(P))]) @ m.T)[:, :2]
+
+
+async def hand_back_pose(sk, body: Body, settle: float = 1.0) -> None:  # type: ignore[no-untyped-def]
+    """End a frozen (odometry-carried) motion: tell the localiser where the motion's own frame
+    says the robot is (amcl's ``initialpose``, 5 cm / 3 deg of doubt) and drive by its estimate
+    again. The leaf swinging through the lidar's view throws the localiser off: after the
+    kitchen's sweep the HSR's estimate stood at (6.1, 3.3) with the robot at (0.8, 7.3), and
+    close_fridge then looked for the leaf in the wrong room, while the frozen frame was 4 cm out."""
+    if body.frozen is None:
+        return
+    pose = body.base_pose()
+    body.robot.base.set_initial_pose(pose, 0.05, math.radians(3.0))
+    body._frozen = None
+    await sk.sleep(settle)
+    est = body.base_pose()
+    sk.ctx.log(f"{sk.name}: the localiser is told the pose the motion kept ({pose.x:.2f}, {pose.y:.2f}); "
+               f"it reads ({est.x:.2f}, {est.y:.2f}) after {settle:.0f} s")
 
 
 def free_arc(body: Body, hinge: np.ndarray, b0: Pose2D, sign: float, arc: float, obstacles: np.ndarray | None,
@@ -875,12 +900,17 @@ class CloseFridge(ManipulationSkill):
             return FAILED
         body = self.body()
         await stow(self, body)
-        ang = await look_at_leaf(self, body, frame, frame.hinge, None)
+        ang = await look_at_leaf(self, body, frame, frame.hinge, None, strict=True)
+        for guess in (80.0, 45.0):  # not ahead (beside the leaf after the kitchen's sweep): where it would be
+            if ang is not None:
+                break
+            ang = await look_at_leaf(self, body, frame, frame.hinge, frame.opening_sign() * math.radians(guess), strict=True)
         if ang is None:
             return self.fail("not_found", f"no open door of the {frame.name} in view")
         self.ctx.log(f"close_fridge: the door is {math.degrees(ang):.0f} deg open")
         for attempt in range(2):  # the push, and one more if the door is seen still open
             r = await push_leaf_shut(self, body, frame, frame.hinge, ang)
+            await hand_back_pose(self, body)  # the check below reads the lidar in the localiser's map
             if r != SUCCEEDED:
                 return r
             # push_leaf_shut's look only says no leaf was seen off the front (it may be out of
@@ -889,7 +919,7 @@ class CloseFridge(ManipulationSkill):
             self.ctx.log(f"close_fridge: {'shut' if shut else 'not confirmed shut'}: {why}")
             if shut:
                 return SUCCEEDED
-            again = await look_at_leaf(self, body, frame, frame.hinge, ang)
+            again = await look_at_leaf(self, body, frame, frame.hinge, ang, strict=True)
             if again is None or attempt == 1:
                 break
             self.ctx.log(f"close_fridge: the door is still {math.degrees(again):.0f} deg open; pushing once more")

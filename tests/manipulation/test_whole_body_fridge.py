@@ -80,10 +80,10 @@ def test_hsr_close_fridge_does_not_take_no_leaf_seen_for_shut(monkeypatch) -> No
 
     real, seen = fridge.leaf_angle, []
 
-    def blind_after_first(image, frame):  # type: ignore[no-untyped-def]
+    def blind_after_first(image, frame, **kw):  # type: ignore[no-untyped-def]
         if seen:
             return None
-        a = real(image, frame)
+        a = real(image, frame, **kw)
         if a is not None:
             seen.append(a)
         return a

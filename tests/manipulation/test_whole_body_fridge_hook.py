@@ -70,3 +70,36 @@ def test_the_leaf_angle_is_the_leaf_not_the_wall_beside_the_hinge(monkeypatch) -
     monkeypatch.setattr(fridge, "cloud", lambda image, centre, radius: pts)
     got = fridge.leaf_angle(None, FRAME)
     assert got is not None and abs(math.degrees(got) - 74.0) < 2.0  # a plain median read 105
+
+
+def _kitchen_cloud(leaf_deg: float | None, leaf_rows: int = 20, wall_cols: int = 200) -> np.ndarray:
+    """Depth points about the kitchen's hinge: the wall 0.175 m beyond it (dense), and the leaf's
+    outer face at ``leaf_deg`` (``leaf_rows`` rows of points: 2 is a leaf seen edge-on)."""
+    from skills.manipulation import fridge
+
+    wy, wz = np.meshgrid(np.linspace(FRAME.hinge[1] - 0.7, FRAME.hinge[1], wall_cols), np.linspace(0.45, 1.35, 20))
+    pts = [np.column_stack([np.full(wy.size, 0.05), wy.ravel(), wz.ravel()])]
+    if leaf_deg is not None:
+        sign = FRAME.opening_sign()
+        u, out = _rot(FRAME.along, sign * math.radians(leaf_deg)), _rot(FRAME.normal, sign * math.radians(leaf_deg))
+        r, z = np.meshgrid(np.linspace(0.05, 0.74, 40), np.linspace(0.45, 1.35, leaf_rows))
+        xy = FRAME.hinge + r.ravel()[:, None] * u + fridge.DOOR_T * out
+        pts.append(np.column_stack([xy, z.ravel()]))
+    return np.vstack(pts)
+
+
+def test_a_shut_door_beside_the_wall_reads_no_leaf_and_an_edge_on_leaf_is_found(monkeypatch) -> None:  # type: ignore[no-untyped-def]
+    """close_fridge's measurement (``strict``): after the kitchen's sweep the camera looks along
+    the leaf from beyond its free edge (few points) beside the dense wall; the leaf's bearing is
+    the one with points at every radius, not the wall's (the densest bearing read 104 deg for a
+    leaf at 75, and the shut door 107-111 deg open)."""
+    from skills.manipulation import fridge
+
+    for leaf, rows, want in ((None, 0, None), (78.0, 2, 78.0), (40.0, 20, 40.0)):
+        pts = _kitchen_cloud(leaf, rows)
+        monkeypatch.setattr(fridge, "cloud", lambda image, centre, radius, pts=pts: pts)
+        got = fridge.leaf_angle(None, FRAME, strict=True)  # close_fridge's
+        if want is None:
+            assert got is None, math.degrees(got)
+        else:
+            assert got is not None and abs(math.degrees(got) - want) < 2.0, got
