@@ -61,6 +61,8 @@ def talk_text(topic: str, when: _dt.datetime | None = None) -> str | None:
         return f"Today is the {now.day} of {now:%B}."
     if "day" in t or "date" in t:
         return f"Today is {now:%A, %B} {now.day}."
+    if "greeting" in t or t in ("hello", "hi"):  # "greet Jordan", "introduce yourself to Jordan" (it said "Greeting.": eval seed 512)
+        return f"Hello, I am {ROBOT_NAME}, a service robot. Nice to meet you."
     if "yourself" in t or "your name" in t:
         return f"I am {ROBOT_NAME}, a service robot. I help people at home."
     if "affiliation" in t:

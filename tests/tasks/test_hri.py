@@ -64,6 +64,7 @@ def test_talk_topics_of_both_generations() -> None:
     assert talk_text("what day is tomorrow", day) == "Tomorrow is Friday, December 18."
     assert talk_text("the day of the week", day) == "Today is Thursday."
     assert talk_text("your teams name", day).startswith("My team is")
+    assert talk_text("greeting", day).startswith("Hello, I am")  # greet / introduce yourself to a person
     assert talk_text("a joke", day) and talk_text("no such topic", day) is None
 
 
