@@ -34,17 +34,15 @@ SAME_M = 0.7
 """A sighting within this of the previous estimate (m) is the same person."""
 WHOLE_M = 1.1
 """From nearer than this (m) the camera does not see a whole person: no height is measured so."""
-SEARCH_DEG = (0.0, 45.0, -45.0, 90.0, -90.0, 135.0, -135.0, 180.0)
-"""Headings (degrees from the start) the base turns through when no sighting is at hand."""
+SEARCH_DEG = (0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0, 120.0, -120.0, 150.0, -150.0, 180.0)
+"""Headings (degrees from the start) the base turns through when no sighting is at hand: 30 deg
+apart, so a person is within 15 deg of some view's middle (the MSR-1's wrist camera, turned on
+its side, spans ~45 deg across; a person at a view's edge with a held object before the rest of
+them went unseen: seed 260)."""
 
 
-TILT_UP = math.radians(24.0)
-"""How far (rad) the MSR-1 pitches its palm up from ``neutral`` for a second look for a person."""
-
-
-def _rot_y(a: float) -> np.ndarray:
-    c, s = math.cos(a), math.sin(a)
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+TILT_UP = (math.radians(24.0), math.radians(36.0))
+"""How far (rad) the MSR-1 pitches its palm up from ``neutral`` for further looks for a person."""
 
 
 def chest_height(person: Person, fallback: float) -> float:
@@ -62,7 +60,7 @@ async def _look(sk: Any, body: Body, detector: PeopleDetector, at: np.ndarray | 
     """Settle the camera and detect people: the head at ``at``, or ahead level (2 m out at 1 m)
     and, seeing nobody so, tilted up (1 m out at 1.3 m: a person within arm's length shows no
     head to a level look); the wrist camera at ``neutral`` (it sees a head from 0.9 m on) and,
-    seeing nobody so, with the palm pitched ``TILT_UP`` higher."""
+    seeing nobody so, with the palm pitched up by each of ``TILT_UP`` in turn."""
     robot = sk.ctx.robot
     if not robot.has("head"):
         await body.wait(robot.arm.move_to_neutral(), 15.0)
@@ -71,13 +69,20 @@ async def _look(sk: Any, body: Body, detector: PeopleDetector, at: np.ndarray | 
         if people:
             return people
         # the object held in a hand-over sits in the upper part of the wrist camera's view and
-        # can hide a head (a candle on seed 254 did): the palm pitched up a little shows it
-        T = body.ee()
-        T[:3, :3] = _rot_y(-TILT_UP) @ T[:3, :3]
-        if await body.to_pose(T) != "done":
-            return []
-        await sk.sleep(0.4)
-        return look(robot, detector)
+        # can hide a head (a candle on seed 254, a bar of soap on 260 did): the palm pitched up
+        # a little shows it
+        # (the wrist joint alone: an IK move to the pitched palm bent the elbow and shoulder
+        # instead and saw nobody where the wrist's own turn did, seed 260)
+        q = dict(zip(body.names, map(float, body.q()[1:])))
+        pitch = next((n for n in body.names if "wrist_pitch" in n), None)
+        for tilt in TILT_UP if pitch is not None else ():
+            if await body.joints({pitch: q[pitch] - tilt}) != "done":
+                continue
+            await sk.sleep(0.4)
+            people = look(robot, detector)
+            if people:
+                return people
+        return []
     b = body.base_pose()
     fwd = np.array([math.cos(b.yaw), math.sin(b.yaw), 0.0])
     targets = [at] if at is not None else [np.array([b.x, b.y, 1.0]) + 2.0 * fwd, np.array([b.x, b.y, 1.3]) + 1.0 * fwd]
