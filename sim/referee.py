@@ -453,6 +453,19 @@ def _approach_xy(d: dict, place: str) -> tuple[float, float] | None:
     return None
 
 
+def _on_piece(d: dict, place: str, o: tuple[float, float, float]) -> bool:
+    """Whether a point stands on a piece of furniture: within its footprint (``pose`` and ``size``
+    [depth, width, height], depth along its yaw; 2 cm margin) and above the floor. The 0.8 m
+    radius about the centre alone failed an apple 11 cm in from the foot of the 2 m bed (seed 520)."""
+    for f in d.get("furniture", []):
+        if f["name"] == place and f.get("size"):
+            yaw = math.radians(float(f["pose"][2]))
+            dx, dy = o[0] - float(f["pose"][0]), o[1] - float(f["pose"][1])
+            along, across = dx * math.cos(yaw) + dy * math.sin(yaw), -dx * math.sin(yaw) + dy * math.cos(yaw)
+            return abs(along) <= float(f["size"][0]) / 2 + 0.02 and abs(across) <= float(f["size"][1]) / 2 + 0.02 and o[2] > 0.2
+    return False
+
+
 def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by_task: list[str]) -> list[dict]:
     """The checks of a command from the truth after each task (``snapshots[i]``) and at the end."""
     d = truth.d
@@ -498,7 +511,11 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
             else:
                 xy = _place_xy(d, to)
                 dist = math.hypot(rx - xy[0], ry - xy[1]) if xy else float("inf")
-                checks.append({"what": f"robot at the {to}", "expected": "<= 1.5 m", "observed": f"{dist:.2f} m", "ok": dist <= 1.5})
+                # or where a robot stands at it: the 2 m bed's approach pose is 1.55 m from its centre (seed 520)
+                ap = _approach_xy(d, to)
+                at = ap is not None and math.hypot(rx - ap[0], ry - ap[1]) <= 0.5
+                checks.append({"what": f"robot at the {to}", "expected": "<= 1.5 m, or its approach pose within 0.5 m",
+                               "observed": f"{dist:.2f} m", "ok": dist <= 1.5 or at})
         elif kind in ("find_object", "pick") and isinstance(args.get("object"), str) and not _ref(args["object"]):
             name = args["object"]
             o = snap.get("objects", {}).get(name)
@@ -519,7 +536,7 @@ def judge(truth: Truth, tasks: list[Any], snapshots: dict[int, dict], outcome_by
             on = args.get("on")
             o = truth.obj(name) if name else None
             xy = _place_xy(d, on) if isinstance(on, str) else None
-            ok = bool(o and xy and math.hypot(o[0] - xy[0], o[1] - xy[1]) < 0.8 and o[2] > 0.2)
+            ok = bool(o and xy and ((math.hypot(o[0] - xy[0], o[1] - xy[1]) < 0.8 and o[2] > 0.2) or _on_piece(d, on, o)))
             checks.append({"what": f"{name} on the {on}", "expected": "on it", "observed": None if o is None else [round(v, 2) for v in o], "ok": ok})
         elif kind == "give":
             name = args.get("object") if isinstance(args.get("object"), str) and not _ref(args.get("object")) else held

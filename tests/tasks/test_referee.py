@@ -251,3 +251,15 @@ def test_the_staged_world_keeps_the_object_library_beside_it(tmp_path) -> None: 
     st = stage(WORLD, tasks_of("Tell me which are the three lightest drinks on the side table"), seed=475)
     lib = load_library(st.write(tmp_path))
     assert lib["cola"].category == "drinks" and lib["cola"].mass > 0
+
+
+def test_on_a_piece_is_within_its_footprint() -> None:
+    """Eval seeds 520, 521: an apple 11 cm in from the foot of the 2 m bed (0.9 m from its centre)
+    was judged not on it; the floor beside it, or past its end, is not on it."""
+    import yaml
+
+    from sim.referee import _on_piece
+
+    d = yaml.safe_load(WORLD.read_text())
+    assert _on_piece(d, "bed", (8.06, 3.2, 0.59)) and _on_piece(d, "bed", (8.07, 3.01, 0.65))
+    assert not _on_piece(d, "bed", (7.8, 3.2, 0.59)) and not _on_piece(d, "bed", (8.06, 3.2, 0.05))
