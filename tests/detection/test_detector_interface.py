@@ -72,6 +72,10 @@ def test_shipped_model_finds_the_objects_of_an_unseen_world_seed() -> None:
     hits = sum(r["recall"][n] * r["truth"][n] for n in r["truth"])
     assert hits / r["objects"] >= 0.6, r["recall"]
     assert r["map50"] >= 0.5, r["ap"]
+    for image, _ in pairs:  # a box is what the frame shows (a bottle the top edge cuts is boxed to the edge)
+        for d in det.detect(image):
+            x0, y0, x1, y1 = d.box
+            assert 0 <= x0 < x1 <= image.rgb.shape[1] and 0 <= y0 < y1 <= image.rgb.shape[0]
 
 
 def test_oracle_detector_boxes_the_objects_in_view() -> None:

@@ -171,5 +171,7 @@ class CenterNetDetector:
                                    siblings=self.siblings, profiles=self.profiles)
         else:
             found = decode_centernet(maps, self.names, self.stride, self.score_threshold, scale=scale)
-        return [Detection(label=label, score=min(1.0, score), box=box, camera=self.camera, stamp=image.stamp, detector=self.name)
-                for label, score, box in found]
+        H, W = rgb.shape[:2]  # a box is what the frame shows: the network's box of a bottle the top edge cuts reaches past it
+        return [Detection(label=label, score=min(1.0, score), camera=self.camera, stamp=image.stamp, detector=self.name,
+                          box=(max(0.0, x0), max(0.0, y0), min(float(W), x1), min(float(H), y1)))
+                for label, score, (x0, y0, x1, y1) in found]
