@@ -17,8 +17,14 @@ home's rooms and locations by ``sim.worlds.tour`` (every hinged door opened firs
 neighbouring room, the last to the operator), on the map ``homebot map build --world W`` cached
 for it (``--oracle-map``: the map rasterised from the world file instead).
 
-Measured 2026-12-17 (``--seeds 0-4 --jsonl``, one run per robot, localiser on the apartment's 1 cm
-layer ``apartment.loc.yaml``): every leg of all ten tours within 5 cm and 5 degrees. HSR: arrival
+Measured 2026-12-17, fifth session (``--seeds 0-4 --jsonl``, the layer re-surveyed with the SLAM
+matched to both sides of each surface, skills/navigation/survey.py): HSR 99 of 100 legs within 5 cm
+and 5 degrees (seed 1's coffee table: 5.02 cm, the estimate 0.39 cm off the truth there), arrival
+mean 1.00-1.19 cm, max 2.07-3.25 cm elsewhere, localisation mean 0.71-0.74 cm (median 0.49-0.58 cm),
+max 2.53 cm (always the office chair); MSR-1 100 of 100, arrival mean 0.88-1.12 cm, max 2.79 cm,
+localisation mean 0.75-0.79 cm, max 2.51 cm.
+
+Before (the first survey layer, whose surfaces the survey's SLAM had put 1-2 cm off): HSR: arrival
 mean 2.05-2.14 cm, max 3.39-3.76 cm (always the sink), max yaw 0.58 deg, localisation mean
 1.77-1.82 cm, max 3.04 cm; 330-549 s of wall per tour on a loaded 2-core machine. MSR-1: arrival
 mean 1.91-2.05 cm, max 3.56-3.99 cm (the sink), max yaw 0.81 deg, localisation mean 1.73-1.77 cm,
