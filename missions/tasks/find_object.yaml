@@ -42,7 +42,12 @@ states:
   shut_where:                        # behind a door (the refrigerator): open it first
     skill: shut_placement
     params: {location: $where}
-    transitions: {shut: open_it, else: look_where_said}
+    transitions: {shut: open_it, room: look_in_room, else: look_where_said}
+  look_in_room:                      # a room said ("the plate in the hallway"): its placements, one by one
+    skill: find_object               # (looked at from the room's centre, the plate on the hallway cabinet was
+    params: {what: $name, room: $where, max_locations: 4}  # not seen; the search went to the kitchen: seed 511)
+    remap: {object: it}
+    transitions: {succeeded: succeeded, else: search_elsewhere}
   open_it:                           # 90 deg: at the 72 deg default the apartment's leaf stands in the
     skill: open_fridge               # footprint of a base reaching a shelf near the hinge (eval seed 5)
     params: {location: $where, arc_deg: 90}

@@ -304,15 +304,16 @@ class ShutPlacementParams(_P):
 
 class ShutPlacement(Skill):
     """Whether a placement stands behind a door to open before the robot can see or reach into
-    it: ``shut`` for a refrigerator of the world file's furniture (its ``kind``), ``open`` for
-    anything else, a room, no location or no world file. It reads the arena's annotation, as
-    ``storage_location`` does - never the simulator - so it says what the door is, not whether
-    it stands open now: the task machines keep that (``opened``) from their own open and close."""
+    it: ``shut`` for a refrigerator of the world file's furniture (its ``kind``), ``room`` for a
+    room of the arena (searched placement by placement), ``open`` for anything else, no location
+    or no world file. It reads the arena's annotation, as ``storage_location`` does - never the
+    simulator - so it says what the door is, not whether it stands open now: the task machines
+    keep that (``opened``) from their own open and close."""
 
     name = "shut_placement"
     Params = ShutPlacementParams
-    outcomes = ("shut", "open")
-    success_outcomes = ("shut", "open")  # an answer either way (a behaviour tree's condition)
+    outcomes = ("shut", "open", "room")
+    success_outcomes = ("shut", "open", "room")  # an answer either way (a behaviour tree's condition)
 
     def update(self) -> str:
         word = name_of(self.params.location)
@@ -323,6 +324,8 @@ class ShutPlacement(Skill):
         from pathlib import Path
 
         arena = yaml.safe_load(Path(wp).read_text(encoding="utf-8")) or {}
+        if word in (arena.get("rooms") or []):
+            return "room"
         kinds = {f.get("name"): f.get("kind") for f in arena.get("furniture", []) or []}
         return "shut" if kinds.get(word) in SHUT_KINDS else "open"
 

@@ -187,8 +187,8 @@ class FindObject(Skill):
         for e in self._scene.memory.where(self._label, None if self._label else self._category):
             add(e.location)
         cat = self._category
-        for loc in locs:
-            if cat and loc.get("category") == cat:
+        for loc in locs:  # a room said ("the plate in the hallway"): its own placements only, not the kitchen's
+            if cat and loc.get("category") == cat and (self.params.room is None or loc.get("room") == self.params.room):
                 add(loc.get("name"))
         room = self.params.room or next((loc.get("room") for loc in locs if loc.get("name") == self.params.location), None)
         for loc in locs:

@@ -159,3 +159,8 @@ def test_a_shut_placement_is_opened_before_the_look_and_closed_after_the_pick() 
     assert "say: I could not open the refrigerator to find the cola." in stuck.logs()
     gone = run_mission(DATA / "fridge_pick.yaml", stubs={**stubs, "find_object": "not_found@3"}, skills=skills)
     assert gone.entered("fridge_pick/t1/find_object/close_it") and gone.entered("fridge_pick/t1/find_object/search_elsewhere")
+    # a room said ("the plate in the hallway"): its placements one by one (eval seed 511)
+    room = run_mission(DATA / "headline.yaml", stubs={"navigate": "succeeded@5", "find_object": "succeeded@3",
+                                                      "shut_placement": "room@1", "pick": "succeeded@4", **HAND})
+    assert room.outcome == "succeeded" and room.entered("headline/t2/find_object/look_in_room")
+    assert not room.entered("headline/t2/find_object/look_where_said")
