@@ -83,11 +83,13 @@ def angle_for_gap(model, gap: float) -> float:  # type: ignore[no-untyped-def]
     return float(hi)
 
 
-BACK_OFF = {"hsr_hand": 0.036, "parallel": 0.016}
+BACK_OFF = {"hsr_hand": 0.020, "parallel": 0.016}
 """How far the hand backs off (m) from where its finger tips touched the drawer front before it
-closes, so the pads close on the bar (2.5-4.5 cm proud of the front) rather than behind it or on
-the front: the HSR's tips advance ~7 mm as they close from ``HANDLE_GAP``, a parallel gripper's
-do not."""
+closes, so the fingers close round the bar (2.5-4.5 cm proud of the front), not on the front: the
+HSR's tips advance ~7 mm as they close from ``HANDLE_GAP``, a parallel gripper's do not. The HSR's
+weak pinch (10 N) on the bar's front half slid off under the drawer's 12-20 N after 5-15 cm (bench
+drawer seeds 250, 255, 261, 268 at 0.036: grasp_failed; 4/4 at 0.020): its tips now close behind
+the bar's middle."""
 
 
 async def creep(body, direction, speed: float, distance: float, guard=None, timeout: float = 20.0,  # type: ignore[no-untyped-def]
