@@ -56,7 +56,8 @@ OK = {"navigate": (["succeeded@3"], {}), "find_object": (["succeeded@2"], {"obje
       "pick": (["succeeded@3"], {}), "place": (["succeeded@2"], {}), "find_person": (["succeeded@1"], {}),
       "move_hand_to": (["succeeded@1"], {}), "gripper": (["succeeded@1"], {}), "arm_pose": (["succeeded@1"], {}),
       "ask": (["succeeded@1"], {"answer": "cola"}), "follow_person": (["succeeded@20"], {}),
-      "go_to_person": (["succeeded@3"], {}), "storage_location": (["succeeded"], {"location": "desk"})}
+      "go_to_person": (["succeeded@3"], {}), "storage_location": (["succeeded"], {"location": "desk"}),
+      "hand_over": (["succeeded@2"], {})}
 
 
 @pytest.mark.parametrize("name", sorted(COMPETITIONS))

@@ -19,7 +19,7 @@ TASKS = ROOT / "missions" / "tasks"
 DATA = Path(__file__).parent / "data"
 GOLDEN = ROOT / "tests" / "golden" / "tasks"
 HAND = {"find_person": "succeeded@1", "move_hand_to": "succeeded@1", "gripper": "succeeded@1",
-        "arm_pose": "succeeded@1"}
+        "arm_pose": "succeeded@1", "hand_over": "succeeded@3"}
 
 
 @pytest.mark.parametrize("kind", sorted(k for k in KINDS if k != "for_each"))
@@ -58,7 +58,7 @@ def test_serve_loops_over_the_people_found() -> None:
                                                   "pick": "succeeded@2", **HAND})
     assert run.outcome == "succeeded"
     assert "for_each: 2 element(s), 8 step(s)" in run.logs()
-    assert run.entered("serve/t1/for_each/loop/t1_2_4/give/release")
+    assert run.entered("serve/t1/for_each/loop/t1_2_4/give/hand_over")
 
 
 def test_ask_asks_again_once_then_reports() -> None:
