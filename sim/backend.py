@@ -35,6 +35,10 @@ from sim.world import PHYSICS_HZ, SimWorld, quiet_stdout
 from sim.worlds import DEFAULT_WORLD
 from sim.worlds.loader import World, load_world
 
+PERSON_CLEARANCE = 0.3
+"""How far (m) beyond the robot's footprint radius a walking person's centre keeps from the robot's
+centre: their half-width (~0.25 m) and a few centimetres (``SimWorld.animate``)."""
+
 
 def _say_to_stderr(line: str) -> None:
     """Speech goes to stderr: stdout belongs to the run's live view or its JSON Lines."""
@@ -267,7 +271,8 @@ class SimBackend:
             self.pc.stepSimulation()
         self.time += n / PHYSICS_HZ
         self.ticks += 1
-        self.world.animate(self.time)
+        rp = self.oracle.robot_pose()  # the simulated people see where the robot truly is
+        self.world.animate(self.time, (rp.x, rp.y), self.robot.description.footprint_radius + PERSON_CLEARANCE)
         self.agents.step(self.time, dt)
         self.robot.after_tick()
         if self.record_dir is not None and self.time + 1e-9 >= self._next_frame:

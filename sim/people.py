@@ -176,6 +176,9 @@ class Walker:
         self.speed = p.speed
         self.lengths = [math.dist(a, b) for a, b in zip(self.points, self.points[1:], strict=False)]
         self.total = sum(self.lengths)
+        self.held = 0.0
+        """How long (s) the walk has waited for the robot to clear the way (its clock runs that much behind)."""
+        self.last_t: float | None = None
 
     @property
     def active(self) -> bool:

@@ -234,13 +234,24 @@ class SimWorld:
             return self.pc.multiplyTransforms((0, 0, 0), rz, (0, 0, 0), ry)[1]
         return self.pc.getQuaternionFromEuler((0, 0, yaw))
 
-    def _pose_person(self, pb_person: PersonBody, t: float) -> None:
+    def _pose_person(self, pb_person: PersonBody, t: float, robot_xy: tuple[float, float] | None = None,
+                     clearance: float = 0.0) -> None:
         p = pb_person.spec
         walking = pb_person.walker.active
         if p.gesture == "waving" and self.pc.getNumJoints(pb_person.body) > 0:
             self.pc.resetJointState(pb_person.body, 0, gesture_angles(p, t)[R_ELBOW])
         if walking:
-            x, y, yaw = pb_person.walker.at(t)
+            w = pb_person.walker
+            x, y, yaw = w.at(t - w.held)
+            if robot_xy is not None and clearance > 0.0 and w.last_t is not None:
+                (cx, cy, _z), _ = self.pc.getBasePositionAndOrientation(pb_person.body)
+                d_next, d_now = math.dist((x, y), robot_xy), math.dist((cx, cy), robot_xy)
+                if d_next < clearance and d_next < d_now:
+                    # the way is taken by the robot: wait (the walk's clock stops) rather than step into it
+                    w.held += t - w.last_t
+                    w.last_t = t
+                    return
+            w.last_t = t
             self.pc.resetBasePositionAndOrientation(pb_person.body, (x, y, base_height(p, pb_person.seat)), self._person_orn(p, yaw))
 
     # ------------------------------------------------------------------------------------
@@ -254,11 +265,16 @@ class SimWorld:
         for art in self.fridge_doors.values():
             art.before_tick(self.pc)
 
-    def animate(self, t: float) -> None:
-        """Kinematic motion of people (gestures, walks) at simulated time ``t``, once per tick."""
+    def animate(self, t: float, robot_xy: tuple[float, float] | None = None, clearance: float = 0.0) -> None:
+        """Kinematic motion of people (gestures, walks) at simulated time ``t``, once per tick.
+
+        A walking person whose next step would come within ``clearance`` of the robot's centre
+        (``robot_xy``) waits until the way is free, as a person would: a kinematic walk went
+        straight through the robot and shoved it 5 cm at 390 N as it stood at its goal (tour
+        seed 1, the coffee table: the leg was judged 5.02 cm off)."""
         for person in self.people.values():
             if person.walker.active or person.spec.gesture == "waving":
-                self._pose_person(person, t)
+                self._pose_person(person, t, robot_xy, clearance)
 
     def contact_problems(self) -> list:
         """Objects that start inside another body (penetration deeper than 5 mm), named both ways."""
