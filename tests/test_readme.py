@@ -38,6 +38,12 @@ SKIP = {
     "homebot map build --world apartment --out maps/apartment.yaml":
         "explores the home with the simulated lidar (16 s even with --budget 1); "
         "tests/navigation/test_sim_navigation.py builds maps",
+    "homebot dataset build --world apartment --out DIR2000 --images 4000 --seed 2000 --views 120 --backgrounds 500":
+        "how the shipped network's data was made (an hour of rendering); tests/detection/test_dataset_build.py builds a small set",
+    "homebot dataset build --world apartment --out bottles --images 1500 --views 120 --backgrounds 500 --seed 3000 "
+    "--focus 'iced tea,water'":
+        "how the shipped network's fine-tuning data was made (4 minutes of rendering); "
+        "tests/detection/test_dataset_build.py builds a small --focus set",
     "homebot perceive ../shared/benchmarks/realdata/table_scene_lms400_downsampled.pcd --planes --clusters":
         "reads a real capture from ../shared (absent in a fresh clone); tests/perception/test_geometry_realdata.py "
         "runs it when present",
