@@ -103,6 +103,18 @@ def about_hinge(hinge: np.ndarray, pose: Pose2D, angle: float) -> Pose2D:
     return Pose2D(float(hinge[0] + c * dx - s * dy), float(hinge[1] + s * dx + c * dy), normalize_angle(pose.yaw + angle))
 
 
+def _about_hinge(image, frame: FridgeFrame) -> tuple[np.ndarray, np.ndarray, np.ndarray]:  # type: ignore[no-untyped-def]
+    """The capture's points at door height within 0.9 m of the hinge, as offsets from the hinge
+    in the floor plane, their radii, and their bearings from the closed front (positive opening)."""
+    P = cloud(image, np.array([*frame.hinge, 0.9]), 0.9)
+    P = P[(P[:, 2] > 0.4) & (P[:, 2] < 1.4)]
+    v = P[:, :2] - frame.hinge
+    r = np.linalg.norm(v, axis=1)
+    a0 = math.atan2(frame.along[1], frame.along[0])
+    bearing = np.array([normalize_angle(math.atan2(p[1], p[0]) - a0) for p in v]) * frame.opening_sign()
+    return v, r, bearing
+
+
 def leaf_angle(image, frame: FridgeFrame, strict: bool = False) -> float | None:  # type: ignore[no-untyped-def]
     """How far open the door is (rad), from the points about the hinge at 0.3-0.6 m radius and
     door height that lie off the closed front: the median bearing from the closed direction of
@@ -111,12 +123,7 @@ def leaf_angle(image, frame: FridgeFrame, strict: bool = False) -> float | None:
     with this one)."""
     if strict:
         return leaf_angle_rings(image, frame)
-    P = cloud(image, np.array([*frame.hinge, 0.9]), 0.9)
-    P = P[(P[:, 2] > 0.4) & (P[:, 2] < 1.4)]
-    v = P[:, :2] - frame.hinge
-    r = np.linalg.norm(v, axis=1)
-    a0 = math.atan2(frame.along[1], frame.along[0])
-    bearing = np.array([normalize_angle(math.atan2(p[1], p[0]) - a0) for p in v]) * frame.opening_sign()
+    _, r, bearing = _about_hinge(image, frame)
     # the outer face runs one door thickness off the axis: its points bear atan(t / r) more
     bearing = bearing - np.arctan2(DOOR_T, np.maximum(r, 1e-3))
     sel = (r > 0.3) & (r < 0.56) & (bearing > math.radians(4)) & (bearing < math.radians(130))
@@ -140,12 +147,7 @@ def leaf_angle_rings(image, frame: FridgeFrame) -> float | None:  # type: ignore
     0.3-0.56 m radius and door height that lie off the closed front: the median bearing from the closed direction of
     the points about the bearing that holds points at the most radii (the leaf's plane). None if
     no bearing holds points across ``LEAF_COVER`` of the radii (no leaf in view: a shut door)."""
-    P = cloud(image, np.array([*frame.hinge, 0.9]), 0.9)
-    P = P[(P[:, 2] > 0.4) & (P[:, 2] < 1.4)]
-    v = P[:, :2] - frame.hinge
-    r = np.linalg.norm(v, axis=1)
-    a0 = math.atan2(frame.along[1], frame.along[0])
-    raw = np.array([normalize_angle(math.atan2(p[1], p[0]) - a0) for p in v]) * frame.opening_sign()
+    v, r, raw = _about_hinge(image, frame)
     # the inner face runs through the axis, the outer one a door thickness off it: the outer
     # face's points bear atan(t / r) more. Which face is in view depends on where the robot stands
     # (beside the leaf's inner side after the kitchen's sweep): both are tried
